@@ -1,0 +1,134 @@
+"""A small explicit Runge-Kutta integrator on plain Python floats.
+
+Why not a library integrator for the shooting? On the 2-3 state region ODEs
+interpreter overhead dominates: measured on this machine (see README,
+"Speed"), scikit-sundae's CVODE costs ~400 us a solve, ``odeint`` ~200 us and
+``solve_ivp`` ~2 ms, while this loop over floats costs ~100-200 us at the
+same accuracy. The method is Dormand-Prince 8(5,3) (``DOP853``, Hairer,
+Norsett & Wanner), with scipy's published coefficient table and scipy's
+error norm, so its accuracy matches ``solve_ivp(method="DOP853")``.
+
+``solve(f, t0, t1, y0, rtol, atol, t_eval)``: ``f(t, y) -> tuple`` of floats.
+Output points in ``t_eval`` are hit exactly (the step is shortened to them).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+from .errors import SolverError
+
+_TABLE = None
+
+
+def _table():
+    global _TABLE
+    if _TABLE is None:
+        from scipy.integrate._ivp import dop853_coefficients as d
+
+        n = d.N_STAGES
+        A = [[float(x) for x in d.A[i, :i]] for i in range(n)]
+        B = [float(x) for x in d.B]
+        C = [float(x) for x in d.C[:n]]
+        E3 = [float(x) for x in d.E3]
+        E5 = [float(x) for x in d.E5]
+        _TABLE = (n, A, B, C, E3, E5)
+    return _TABLE
+
+
+class Solution:
+    """Result of :func:`solve`: final state ``y``, states at ``t_eval`` and counts."""
+
+    __slots__ = ("y", "ys", "nfev", "nsteps")
+
+    def __init__(self, y, ys, nfev, nsteps):
+        self.y, self.ys, self.nfev, self.nsteps = y, ys, nfev, nsteps
+
+
+def solve(
+    f: Callable[[float, Sequence[float]], Sequence[float]],
+    t0: float,
+    t1: float,
+    y0: Sequence[float],
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    t_eval: Sequence[float] | None = None,
+    max_steps: int = 20000,
+) -> Solution:
+    """Integrate ``y' = f(t, y)`` from ``t0`` to ``t1`` (either direction) with DOP853."""
+    n_st, A, B, C, E3, E5 = _table()
+    y = tuple(float(v) for v in y0)
+    dim = len(y)
+    t = float(t0)
+    span = float(t1) - t
+    if span == 0.0:
+        return Solution(y, [y] * len(t_eval or ()), 0, 0)
+    direction = 1.0 if span > 0 else -1.0
+    targets = list(t_eval or ()) + [float(t1)]
+    ys = []
+    k0 = tuple(f(t, y))
+    nfev = 1
+    # Initial step from the classic estimate (Hairer I, II.4).
+    sc0 = [atol + rtol * abs(v) for v in y]
+    d0 = math.sqrt(sum((v / s) ** 2 for v, s in zip(y, sc0, strict=True)) / dim)
+    d1 = math.sqrt(sum((v / s) ** 2 for v, s in zip(k0, sc0, strict=True)) / dim)
+    h = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+    h = min(h, abs(span))
+    steps = 0
+    ti = 0
+    while ti < len(targets):
+        tgt = targets[ti]
+        if (tgt - t) * direction <= 0.0:
+            ys.append(y)
+            ti += 1
+            continue
+        h_try = min(h, abs(tgt - t))
+        hit = h_try == abs(tgt - t)
+        while True:
+            steps += 1
+            if steps > max_steps:
+                raise SolverError(f"integrator: more than {max_steps} steps near t = {t:.6g}")
+            hs = h_try * direction
+            K = [k0]
+            for s in range(1, n_st):
+                row = A[s]
+                yi = tuple(
+                    y[i] + hs * sum(row[j] * K[j][i] for j in range(s)) for i in range(dim)
+                )
+                K.append(tuple(f(t + C[s] * hs, yi)))
+            y_new = tuple(
+                y[i] + hs * sum(B[j] * K[j][i] for j in range(n_st)) for i in range(dim)
+            )
+            t_new = tgt if hit else t + hs
+            k_new = tuple(f(t_new, y_new))
+            K.append(k_new)
+            nfev += n_st
+            e5 = 0.0
+            e3 = 0.0
+            for i in range(dim):
+                sc = atol + rtol * max(abs(y[i]), abs(y_new[i]))
+                e5 += (sum(E5[j] * K[j][i] for j in range(n_st + 1)) / sc) ** 2
+                e3 += (sum(E3[j] * K[j][i] for j in range(n_st + 1)) / sc) ** 2
+            if e5 == 0.0 and e3 == 0.0:
+                err = 0.0
+            else:
+                err = h_try * e5 / math.sqrt((e5 + 0.01 * e3) * dim)
+            if not math.isfinite(err):
+                err = math.inf
+            if err <= 1.0:
+                fac = 10.0 if err == 0.0 else min(10.0, 0.9 * err ** (-1.0 / 8.0))
+                if not hit:
+                    h = h_try * fac
+                else:
+                    h = max(h, h_try * fac) if fac > 1 else h_try * fac
+                t, y, k0 = t_new, y_new, k_new
+                break
+            h_try *= max(0.2, 0.9 * err ** (-1.0 / 8.0)) if math.isfinite(err) else 0.2
+            hit = False
+            if h_try < 1e-14 * max(1.0, abs(t)):
+                raise SolverError(f"integrator: step size underflow at t = {t:.6g}, y = {y}")
+        if t == tgt:
+            ys.append(y)
+            ti += 1
+    return Solution(ys[-1], ys[:-1], nfev, steps)
