@@ -72,7 +72,9 @@ def rest_hole(r_c: float) -> float:
     """``r_h`` at ``T_ext = 0``: the root of ``R_h(r_c, r_h) = r_h`` in ``(r_c, 1)``."""
     from scipy.optimize import brentq
 
-    return brentq(lambda rh: hole_radius(r_c, rh) - rh, r_c * (1 + 1e-15), 1.0, xtol=1e-15, rtol=1e-15)
+    return brentq(
+        lambda rh: hole_radius(r_c, rh) - rh, r_c * (1 + 1e-15), 1.0, xtol=1e-15, rtol=1e-15
+    )
 
 
 def min_fold_slope(r_c: float, r_h: float) -> float:

@@ -93,13 +93,9 @@ def solve(
             K = [k0]
             for s in range(1, n_st):
                 row = A[s]
-                yi = tuple(
-                    y[i] + hs * sum(row[j] * K[j][i] for j in range(s)) for i in range(dim)
-                )
+                yi = tuple(y[i] + hs * sum(row[j] * K[j][i] for j in range(s)) for i in range(dim))
                 K.append(tuple(f(t + C[s] * hs, yi)))
-            y_new = tuple(
-                y[i] + hs * sum(B[j] * K[j][i] for j in range(n_st)) for i in range(dim)
-            )
+            y_new = tuple(y[i] + hs * sum(B[j] * K[j][i] for j in range(n_st)) for i in range(dim))
             t_new = tgt if hit else t + hs
             k_new = tuple(f(t_new, y_new))
             K.append(k_new)

@@ -241,13 +241,9 @@ def get_material(material: str | Material = "neo-hookean", **params) -> Material
         return material
     key = str(material).strip().lower()
     if key not in MATERIALS:
-        raise InputError(
-            f"material = {material!r}: must be one of {', '.join(MATERIALS)}"
-        )
+        raise InputError(f"material = {material!r}: must be one of {', '.join(MATERIALS)}")
     cls = MATERIALS[key]
     try:
         return cls(**params)
     except TypeError:
-        raise InputError(
-            f"material {key!r} does not take parameters {sorted(params)}"
-        ) from None
+        raise InputError(f"material {key!r} does not take parameters {sorted(params)}") from None

@@ -27,8 +27,11 @@ def plot_profile(e, path: Path) -> Path:
         axs[1].plot(p.r[m], p.T_r[m], color=colors[reg])
         axs[1].plot(p.r[m], p.T_phi[m], color=colors[reg], ls="--")
         axs[2].plot(p.r[m], p.thickness[m], color=colors[reg])
-    axs[0].set(xlabel="undeformed radius r / R_c", ylabel="deformed radius R / R_c",
-               title="deformation R(r)")
+    axs[0].set(
+        xlabel="undeformed radius r / R_c",
+        ylabel="deformed radius R / R_c",
+        title="deformation R(r)",
+    )
     axs[0].legend(fontsize=8)
     axs[1].set(xlabel="r / R_c", ylabel="tension / T0", title="T_r (solid), T_phi (dashed)")
     axs[2].set(xlabel="r / R_c", ylabel="h / h0", title="thickness")
