@@ -130,7 +130,7 @@ def _common(r_c, r_m, rtol, material):
 
 def _int_rtol(rtol):
     """Integrator tolerance that keeps the achieved error within ``rtol``."""
-    return 0.05 * rtol
+    return rtol
 
 
 # ----------------------------------------------------------------------------- hookean
@@ -166,12 +166,16 @@ def _hookean_rest_hole(r_c, r_m):
 # ----------------------------------------------------------------------------- general
 
 
-def _general_state(mat, r_c, q, r_m, rtol, r_h=None, T_ext=None) -> Equilibrium:
+def _general_state(mat, r_c, q, r_m, rtol, r_h=None, T_ext=None, pre=None) -> Equilibrium:
+    """The state with hole stretch ``q``; ``pre = (r_h, N_c)`` reuses a region-2 solve."""
     irt = _int_rtol(rtol)
     L = 1.0 / r_c
-    a_c, tau_c, N_c, _ = sh.region2(mat, q, r_c, irt)
-    if r_h is None:
-        r_h = r_c * math.exp(tau_c)
+    if pre is not None:
+        r_h, N_c = pre
+    else:
+        _, tau_c, N_c, _ = sh.region2(mat, q, r_c, irt)
+        if r_h is None:
+            r_h = r_c * math.exp(tau_c)
     if T_ext is None:
         if r_h >= r_m:
             raise NoEquilibriumError(f"hole r_h = {r_h:.6g} lies beyond the rim r_m = {r_m:g}")
@@ -219,12 +223,87 @@ def _tmax_general(mat, r_c, r_m, rtol):
 
 
 def _rest_general(mat, r_c, r_m, rtol):
-    """``(r_h0, tau)`` at ``T_ext = 0`` (``q = 1``); checks the rim lies beyond."""
+    """``r_h`` at ``T_ext = 0`` (``q = 1``); checks the rim lies beyond.
+
+    At rest ``r_h = R_h < 1`` (the hole is inside the coin), so ``r_m >= 1`` needs no solve.
+    """
+    if r_m >= 1.0:
+        return None
     _, tau, _, _ = sh.region2(mat, 1.0, r_c, _int_rtol(rtol))
     r_h0 = r_c * math.exp(tau)
     if r_m <= r_h0:
         raise InputError(f"r_m = {r_m:g}: must exceed the hole radius at rest r_h = {r_h0:.6g}")
     return r_h0
+
+
+def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
+    """Hole stretch ``q = R_h/r_h`` with edge tension ``T_ext``: a root of
+    ``T_ext(q)`` on ``[1, 1/r_c]`` (``T_ext(1) = 0``, ``T_ext(1/r_c) = T_max``).
+
+    Coarse-to-fine: the root is first bracketed with cheap integrations at
+    ``rtol = 1e-5``, then polished at full accuracy inside a narrow bracket.
+    Returns ``(q, region-2 result at q)``.
+    """
+    L = 1.0 / r_c
+    irt = _int_rtol(rtol)
+    tmax = _tmax_general(mat, r_c, r_m, rtol)
+    if T_ext >= tmax:
+        raise NoEquilibriumError(
+            f"T_ext = {T_ext:.6g}: at or above T_max(r_c={r_c:g}) = {tmax:.6g}, no fold can hold"
+        )
+    memo = {}
+
+    def g(q, tol):
+        if q == 1.0:
+            return -T_ext
+        if q == L:
+            return tmax - T_ext
+        T, r_h, N_c = sh.T_ext_of(mat, q, r_c, r_m, tol)
+        if tol == irt:
+            memo[q] = (r_h, N_c)
+        return T - T_ext
+
+    gap = (L - 1.0) * min(1.0, (tmax - T_ext) / tmax)
+    xtol = max(1e-3 * irt * gap, 4e-16 * L)
+    coarse = max(irt, 1e-5)
+    if q_guess is not None and 1.0 < q_guess < L:
+        q0 = q_guess
+    else:  # Brent on the whole bracket, whose ends are known without integrating
+        q0 = _brent(lambda q: g(q, coarse), 1.0, L, 10 * coarse * gap, "equilibrium q (coarse)")
+    if coarse > irt or q_guess is not None:
+        q0 = _secant(lambda q: g(q, irt), q0, 10 * coarse * gap, xtol, 1.0, L)
+    return q0, memo.get(q0)
+
+
+def _secant(g, x0, dx, xtol, lo, hi, maxiter=12):
+    """Secant iteration from ``x0, x0 + dx`` kept inside ``[lo, hi]``; a root of
+    increasing ``g`` with ``g(lo) <= 0 <= g(hi)``. Falls back to Brent's method."""
+    x1 = min(max(x0 + dx, lo), hi)
+    if x1 == x0:
+        x1 = max(x0 - dx, lo)
+    f0, f1 = g(x0), g(x1)
+    for _ in range(maxiter):
+        if f1 == 0.0:
+            return x1
+        if f1 == f0:
+            break
+        x2 = x1 - f1 * (x1 - x0) / (f1 - f0)
+        x2 = min(max(x2, lo), hi)
+        x0, f0, x1 = x1, f1, x2
+        if abs(x1 - x0) <= xtol:
+            return x1
+        f1 = g(x1)
+    return _brent(g, lo, hi, xtol, "equilibrium q")
+
+
+def _widen(g, x0, lo, hi, d):
+    """A bracket ``[a, b]`` around ``x0`` inside ``[lo, hi]`` with ``g(a) <= 0 <= g(b)``
+    (``g`` increasing), growing the half-width ``d`` by 10 until it holds."""
+    while True:
+        a, b = max(lo, x0 - d), min(hi, x0 + d)
+        if (a == lo or g(a) <= 0.0) and (b == hi or g(b) >= 0.0):
+            return a, b
+        d *= 10.0
 
 
 # ----------------------------------------------------------------------------- public API
@@ -284,30 +363,8 @@ def equilibrium(
         _rest_general(mat, r_c, r_m, rtol)
         if T_ext == 0.0:
             return _general_state(mat, r_c, 1.0, r_m, rtol, T_ext=0.0)
-        L = 1.0 / r_c
-        tmax = _tmax_general(mat, r_c, r_m, rtol)
-        if T_ext >= tmax:
-            raise NoEquilibriumError(
-                f"T_ext = {T_ext:.6g}: at or above T_max(r_c={r_c:g}) = {tmax:.6g}, "
-                "no fold can hold"
-            )
-        irt = _int_rtol(rtol)
-
-        def g(q):
-            return sh.T_ext_of(mat, q, r_c, r_m, irt)[0] - T_ext
-
-        lo, hi = 1.0, L
-        # the corner: mu_c depends on L - q logarithmically, so resolve q relative to it
-        gap = (L - 1.0) * min(1.0, (tmax - T_ext) / tmax)
-        if q_guess is not None and 1.0 < q_guess < L:
-            for d in (1e-4, 1e-3, 1e-2):
-                a, b = max(1.0, q_guess - d * (L - 1)), min(L, q_guess + d * (L - 1))
-                ga, gb = g(a), g(b)
-                if ga <= 0.0 <= gb:
-                    lo, hi = a, b
-                    break
-        q = _brent(g, lo, hi, max(1e-3 * irt * gap, 1e-16 * L), "equilibrium q")
-        return _general_state(mat, r_c, q, r_m, rtol, T_ext=T_ext)
+        q, pre = _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess)
+        return _general_state(mat, r_c, q, r_m, rtol, T_ext=T_ext, pre=pre)
 
     return _guard(run)
 

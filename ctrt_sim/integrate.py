@@ -20,6 +20,7 @@ from collections.abc import Callable, Sequence
 from .errors import SolverError
 
 _TABLE = None
+_STEPPERS: dict[int, Callable] = {}
 
 
 def _table():
@@ -35,6 +36,39 @@ def _table():
         E5 = [float(x) for x in d.E5]
         _TABLE = (n, A, B, C, E3, E5)
     return _TABLE
+
+
+def _stepper(dim: int) -> Callable:
+    """One DOP853 step for a ``dim``-state system, unrolled into straight-line code.
+
+    Generic loops over the 12-stage table cost ~4 x the right-hand side itself
+    on these tiny systems; the unrolled step does the same arithmetic with the
+    zero coefficients dropped. Returns ``(y_new, f(t+h, y_new), err5, err3)``.
+    """
+    if dim in _STEPPERS:
+        return _STEPPERS[dim]
+    n, A, B, C, E3, E5 = _table()
+
+    def comb(coefs, i):
+        terms = [f"{c!r}*k{j}_{i}" for j, c in enumerate(coefs) if c != 0.0]
+        return "(" + " + ".join(terms) + ")" if terms else "0.0"
+
+    ks = lambda s: ", ".join(f"k{s}_{i}" for i in range(dim)) + ","  # noqa: E731
+    src = ["def step(f, t, y, k0, h):"]
+    src.append(f"    {', '.join(f'y{i}' for i in range(dim))}, = y")
+    src.append(f"    {ks(0)} = k0")
+    for st in range(1, n):
+        args = ", ".join(f"y{i} + h*{comb(A[st], i)}" for i in range(dim))
+        src.append(f"    {ks(st)} = f(t + {C[st]!r}*h, ({args},))")
+    src.append(f"    yn = ({', '.join(f'y{i} + h*{comb(B, i)}' for i in range(dim))},)")
+    src.append(f"    {ks(n)} = f(t + h, yn)")
+    src.append(f"    e5 = ({', '.join(comb(E5, i) for i in range(dim))},)")
+    src.append(f"    e3 = ({', '.join(comb(E3, i) for i in range(dim))},)")
+    src.append(f"    return yn, ({ks(n)[:-1]},), e5, e3")
+    ns: dict = {}
+    exec(compile("\n".join(src), f"<dop853 step, {dim} states>", "exec"), ns)  # noqa: S102
+    _STEPPERS[dim] = ns["step"]
+    return ns["step"]
 
 
 class Solution:
@@ -57,9 +91,10 @@ def solve(
     max_steps: int = 20000,
 ) -> Solution:
     """Integrate ``y' = f(t, y)`` from ``t0`` to ``t1`` (either direction) with DOP853."""
-    n_st, A, B, C, E3, E5 = _table()
+    n_st = _table()[0]
     y = tuple(float(v) for v in y0)
     dim = len(y)
+    step = _stepper(dim)
     t = float(t0)
     span = float(t1) - t
     if span == 0.0:
@@ -90,22 +125,15 @@ def solve(
             if steps > max_steps:
                 raise SolverError(f"integrator: more than {max_steps} steps near t = {t:.6g}")
             hs = h_try * direction
-            K = [k0]
-            for s in range(1, n_st):
-                row = A[s]
-                yi = tuple(y[i] + hs * sum(row[j] * K[j][i] for j in range(s)) for i in range(dim))
-                K.append(tuple(f(t + C[s] * hs, yi)))
-            y_new = tuple(y[i] + hs * sum(B[j] * K[j][i] for j in range(n_st)) for i in range(dim))
+            y_new, k_new, E5v, E3v = step(f, t, y, k0, hs)
             t_new = tgt if hit else t + hs
-            k_new = tuple(f(t_new, y_new))
-            K.append(k_new)
             nfev += n_st
             e5 = 0.0
             e3 = 0.0
             for i in range(dim):
                 sc = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-                e5 += (sum(E5[j] * K[j][i] for j in range(n_st + 1)) / sc) ** 2
-                e3 += (sum(E3[j] * K[j][i] for j in range(n_st + 1)) / sc) ** 2
+                e5 += (E5v[i] / sc) ** 2
+                e3 += (E3v[i] / sc) ** 2
             if e5 == 0.0 and e3 == 0.0:
                 err = 0.0
             else:
