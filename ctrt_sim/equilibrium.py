@@ -125,7 +125,14 @@ def _common(r_c, r_m, rtol, material):
     r_c = _number("r_c", r_c, 0.0, 1.0)
     r_m = _number("r_m", r_m, r_c, None)
     rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
-    return r_c, r_m, rtol, get_material(material)
+    mat = get_material(material)
+    L = 1.0 / r_c
+    if not math.isfinite(mat.W1(L, L)):
+        raise NoEquilibriumError(
+            f"r_c = {r_c:g}: the stretch on top of the coin (1/r_c = {L:.4g}) is beyond "
+            f"the limit of {mat!r}"
+        )
+    return r_c, r_m, rtol, mat
 
 
 def _int_rtol(rtol):

@@ -156,3 +156,45 @@ def solve(
             ys.append(y)
             ti += 1
     return Solution(ys[-1], ys[:-1], nfev, steps)
+
+
+def solve_batch(f, y0, rtol: float = 1e-9, atol: float = 1e-12, max_steps: int = 5000):
+    """Integrate many copies of a system at once over ``s`` in ``[0, 1]`` (DOP853).
+
+    ``y0`` is a tuple of equal-length numpy arrays (one array a state); ``f(s, y)``
+    returns such a tuple. One step size serves the whole batch (set by the worst
+    element), so each element meets the tolerance. Elements that turn non-finite
+    stay ``nan`` and do not hold the others back. Returns the tuple of final arrays.
+    """
+    import numpy as np
+
+    dim = len(y0)
+    step = _stepper(dim)
+    y = tuple(np.asarray(v, dtype=float) for v in y0)
+    s, h = 0.0, 0.02
+    with np.errstate(all="ignore"):
+        k0 = tuple(f(s, y))
+        for _ in range(max_steps):
+            if s >= 1.0:
+                return y
+            h = min(h, 1.0 - s)
+            y_new, k_new, e5v, e3v = step(f, s, y, k0, h)
+            e5 = 0.0
+            e3 = 0.0
+            for i in range(dim):
+                sc = atol + rtol * np.maximum(np.abs(y[i]), np.abs(y_new[i]))
+                e5 = e5 + (e5v[i] / sc) ** 2
+                e3 = e3 + (e3v[i] / sc) ** 2
+            den = np.sqrt((e5 + 0.01 * e3) * dim)
+            errs = np.where(den > 0, h * e5 / np.where(den > 0, den, 1.0), 0.0)
+            errs = errs[np.isfinite(errs)]
+            err = float(errs.max()) if errs.size else 0.0
+            if err <= 1.0:
+                s += h
+                y, k0 = y_new, k_new
+                h *= 10.0 if err == 0.0 else min(10.0, 0.9 * err ** (-1.0 / 8.0))
+            else:
+                h *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
+                if h < 1e-12:
+                    raise SolverError("batch integrator: step size underflow")
+    raise SolverError(f"batch integrator: more than {max_steps} steps")

@@ -74,6 +74,12 @@ class Material:
             a = a_new
         return a
 
+    def l1_free_vec(self, b):
+        """Array version of :meth:`l1_free` (elementwise; ``nan`` where no root)."""
+        import numpy as np
+
+        return np.array([self.l1_free(float(x)) for x in np.ravel(b)]).reshape(np.shape(b))
+
     def __repr__(self) -> str:
         return self.name
 
@@ -92,6 +98,12 @@ class Hookean(Material):
     def l1_free(self, b):
         a = 0.5 * (3.0 - b)
         return a if a > 0 else math.nan
+
+    def l1_free_vec(self, b):
+        import numpy as np
+
+        a = 0.5 * (3.0 - np.asarray(b, dtype=float))
+        return np.where(a > 0, a, np.nan)
 
 
 class InvariantMaterial(Material):
@@ -164,7 +176,10 @@ class NeoHookean(InvariantMaterial):
         )
 
     def l1_free(self, b):
-        return 1.0 / math.sqrt(b)
+        return b**-0.5
+
+    def l1_free_vec(self, b):
+        return b**-0.5
 
 
 @dataclass(frozen=True, repr=False)
@@ -216,8 +231,13 @@ class Gent(InvariantMaterial):
 
     def psi_derivs(self, I1, I2):
         x = 1.0 - (I1 - 3.0) / self.J_m
-        if x <= 0:
-            return math.nan, 0.0, math.nan, 0.0, 0.0
+        if isinstance(x, float):
+            if x <= 0:
+                return math.nan, 0.0, math.nan, 0.0, 0.0
+        else:  # arrays (batch solver): nan beyond the locking stretch
+            import numpy as np
+
+            x = np.where(x > 0, x, np.nan)
         return 0.5 / x, 0.0, 0.5 / (self.J_m * x * x), 0.0, 0.0
 
     def __repr__(self):

@@ -34,6 +34,13 @@ class FoldLost(NoEquilibriumError):
     """Region 2 reached ``R' = 0``: the fold (pocket) is not realizable there."""
 
 
+class BeyondLimit(NoEquilibriumError):
+    """A stretch beyond the material's limit (for example Gent's locking stretch)."""
+
+
+_LIMIT = "a stretch beyond the material's limit (Gent locking) is reached"
+
+
 def _rhs2(mat):
     derivs = mat.derivs
 
@@ -42,6 +49,8 @@ def _rhs2(mat):
         if not a > 0.0:
             raise FoldLost("the fold is lost: R' reaches 0 inside region 2")
         W1, W2, W11, W12 = derivs(a, b)
+        if not W11 > 0.0:
+            raise BeyondLimit(f"region 2: {_LIMIT} at l1 = {a:.4g}, l2 = {b:.4g}")
         s = a + b
         return ((W2 + W1 - W12 * s) / (W11 * s), 1.0 / s, (W2 + N) / s)
 
@@ -56,6 +65,8 @@ def _rhs3(mat):
         if not (a > 0.0 and b > 0.0):
             raise FoldLost("region 3 reaches zero stretch")
         W1, W2, W11, W12 = derivs(a, b)
+        if not W11 > 0.0:
+            raise BeyondLimit(f"region 3: {_LIMIT} at l1 = {a:.4g}, l2 = {b:.4g}")
         return ((W2 - W1 - W12 * (a - b)) / W11, a - b)
 
     return f

@@ -1,0 +1,151 @@
+"""Many equilibria at once: arrays of ``(r_c, T_ext)`` solved together with numpy.
+
+Same physics and formulation as :mod:`ctrt_sim.shooting` (phase-plane
+shooting from the hole), vectorised: each region is integrated for the whole
+batch on a unit parameter ``s`` (region 2: ``ln b = ln q + s ln(1/(r_c q))``; region 3:
+``t = s ln(r_m/r_h)``), and the hole stretch ``q`` of every element is found
+by a vectorised bracketed secant (Illinois) iteration. For figures, sweeps and
+tables. Units: coin radii and T0 = 4 G h0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import integrate
+from .equilibrium import RTOL_RANGE, T_max, _number
+from .errors import InputError
+from .materials import get_material
+
+
+def _region2(mat, q, L, rtol):
+    """``(tau_c, N_c)``: ``ln(r_h/r_c)`` and ``W_1`` under the coin edge, per element."""
+    a0 = mat.l1_free_vec(q)
+    lq = np.log(q)
+    span = np.log(L) - lq  # integrate in ln b: b spans up to a factor 1/r_c
+
+    def f(s, y):
+        a, _, N = y
+        b = np.exp(lq + s * span)
+        W1, W2, W11, W12 = mat.derivs(a, b)
+        g = span * b / (a + b)
+        return (g * (W2 + W1 - W12 * (a + b)) / W11, g, g * (W2 + N))
+
+    a, tau, N = integrate.solve_batch(
+        f, (a0, np.zeros_like(q), np.zeros_like(q)), rtol, 1e-6 * rtol
+    )
+    bad = ~(a0 > 0) | ~(a > 0)
+    return np.where(bad, np.nan, tau), np.where(bad, np.nan, N)
+
+
+def _region3(mat, q, t_end, rtol):
+    """``T_ext`` at the rim, per element."""
+    a0 = mat.l1_free_vec(q)
+
+    def f(s, y):
+        a, b = y
+        W1, W2, W11, W12 = mat.derivs(a, b)
+        return (t_end * (W2 - W1 - W12 * (a - b)) / W11, t_end * (a - b))
+
+    a, b = integrate.solve_batch(f, (a0, q.copy()), rtol, 1e-6 * rtol)
+    W1 = mat.derivs(a, b)[0]
+    return W1 / (4.0 * b)
+
+
+def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, rtol: float = 1e-8):
+    """Solve many states at once; ``r_c`` and ``T_ext`` broadcast against each other.
+
+    Returns a dict of arrays: ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max``
+    and ``valid`` (False, with ``nan`` values, where ``T_ext >= T_max`` or no
+    fold exists). Hookean states use the closed form element by element.
+    """
+    mat = get_material(material)
+    r_m = _number("r_m", r_m, 1.0, None, lo_open=False)
+    rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
+    rc, T = np.broadcast_arrays(np.asarray(r_c, dtype=float), np.asarray(T_ext, dtype=float))
+    shape = rc.shape
+    rc, T = rc.ravel().copy(), T.ravel().copy()
+    if not np.all((rc > 0) & (rc < 1)):
+        raise InputError("r_c: every value must be in (0, 1)")
+    if not np.all(np.isfinite(T) & (T >= 0)):
+        raise InputError("T_ext: every value must be finite and >= 0")
+    if mat.name == "hookean":
+        return _hookean_batch(rc, T, r_m, shape)
+    L = 1.0 / rc
+    W1_top = mat.derivs(L, L)[0]
+    tmax = _region3(mat, L.copy(), np.log(r_m / rc), rtol)
+    ok = T < tmax
+    # Illinois iteration on f(q) = T_ext(q) - T over [1, L]: f(1) = -T, f(L) = tmax - T
+    lo, hi = np.ones_like(rc), L.copy()
+    flo, fhi = -T, tmax - T
+    q = np.where(T == 0, 1.0, np.nan)
+    todo = ok & (T > 0)
+    tau_c = np.full_like(rc, np.nan)
+    N_c = np.full_like(rc, np.nan)
+    side = np.zeros_like(rc)
+    for _ in range(60):
+        if not todo.any():
+            break
+        idx = np.flatnonzero(todo)
+        x = (lo[idx] * fhi[idx] - hi[idx] * flo[idx]) / (fhi[idx] - flo[idx])
+        tau, N = _region2(mat, x, L[idx], rtol)
+        r_h = rc[idx] * np.exp(tau)
+        Tx = _region3(mat, x, np.log(r_m / r_h), rtol)
+        fx = Tx - T[idx]
+        q[idx], tau_c[idx], N_c[idx] = x, tau, N
+        pos = fx > 0
+        # Illinois: halve the stale end's value when the same side moves twice
+        hi[idx] = np.where(pos, x, hi[idx])
+        fhi[idx] = np.where(pos, fx, np.where(side[idx] == -1, 0.5 * fhi[idx], fhi[idx]))
+        lo[idx] = np.where(~pos, x, lo[idx])
+        flo[idx] = np.where(~pos, fx, np.where(side[idx] == 1, 0.5 * flo[idx], flo[idx]))
+        side[idx] = np.where(pos, 1, -1)
+        width = hi[idx] - lo[idx]
+        conv = (np.abs(fx) <= 1e-3 * rtol * np.maximum(T[idx], 1e-300)) | (
+            width <= 1e-3 * rtol * (L[idx] - 1.0)
+        )
+        conv |= ~np.isfinite(fx)
+        todo[idx[conv]] = False
+    rest = ok & (T == 0)
+    if rest.any():
+        tau, N = _region2(mat, np.ones(rest.sum()), L[rest], rtol)
+        tau_c[rest], N_c[rest] = tau, N
+    r_h = rc * np.exp(tau_c)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mu = np.log(W1_top / N_c) / math.pi
+    valid = ok & np.isfinite(mu) & (N_c > 0) & (r_h < r_m)
+    nan = np.nan
+    out = dict(
+        r_c=rc,
+        T_ext=T,
+        r_h=np.where(valid, r_h, nan),
+        R_h=np.where(valid, q * r_h, nan),
+        T_top=W1_top * rc / 4.0,
+        T_bottom=np.where(valid, N_c * rc / 4.0, nan),
+        mu_c=np.where(valid, mu, nan),
+        T_max=tmax,
+        valid=valid,
+    )
+    return {k: v.reshape(shape) for k, v in out.items()}
+
+
+def _hookean_batch(rc, T, r_m, shape):
+    from .equilibrium import equilibrium
+    from .errors import NoEquilibriumError
+
+    keys = ("r_h", "R_h", "T_top", "T_bottom", "mu_c")
+    out = {k: np.full(rc.shape, np.nan) for k in keys}
+    out["valid"] = np.zeros(rc.shape, bool)
+    out["T_max"] = np.array([T_max(x, material="hookean", r_m=r_m) for x in rc])
+    for i, (x, t) in enumerate(zip(rc, T, strict=True)):
+        try:
+            e = equilibrium(x, t, material="hookean", r_m=r_m)
+        except NoEquilibriumError:
+            continue
+        for k in keys:
+            out[k][i] = getattr(e, k) if e.valid else np.nan
+        out["valid"][i] = e.valid
+    out["r_c"], out["T_ext"] = rc, T
+    return {k: v.reshape(shape) for k, v in out.items()}
