@@ -140,7 +140,10 @@ def test_monotone_in_T_ext(mat):
     r_c = 0.35
     tmax = cs.T_max(r_c, material=mat)
     es = [cs.equilibrium(r_c, T, material=mat) for T in np.linspace(0, 0.98 * tmax, 8)]
-    assert all(a.r_h > b.r_h and a.R_h < b.R_h and a.mu_c < b.mu_c for a, b in zip(es, es[1:]))
+    assert all(
+        a.r_h > b.r_h and a.R_h < b.R_h and a.mu_c < b.mu_c
+        for a, b in zip(es, es[1:], strict=False)
+    )
 
 
 @pytest.mark.parametrize("mat", MATS, ids=repr)
