@@ -19,7 +19,7 @@ $(VENV)/.installed-test: $(VENV)/.installed pyproject.toml
 	touch $@
 
 demo: $(VENV)/.installed
-	$(BIN)/ctrt-sim solve 0.5 0.1 --material hookean --out outputs/demo
+	$(BIN)/ctrt-sim run $(SCENE) --out outputs/demo
 
 lint: $(VENV)/.installed-test
 	$(BIN)/ruff check ctrt_sim tests

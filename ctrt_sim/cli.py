@@ -28,6 +28,51 @@ def _cmd_solve(args) -> int:
     return 0
 
 
+def _cmd_validate(args) -> int:
+    from .scene import load_scene
+
+    sc = load_scene(args.scene)
+    effects = [
+        n
+        for n, on in (
+            ("rate-dependent slip", sc.drag),
+            ("units", sc.units),
+            ("animation", sc.output and sc.output.animation),
+        )
+        if on
+    ]
+    print(
+        f"{args.scene}: ok ({sc.name!r}, {sc.material!r}, r_c = {sc.r_c:g}, "
+        f"mu_s = {sc.mu_s:g}, mu_k = {sc.mu_k:g}, {len(sc.push.segments)} push steps over "
+        f"{sc.push.duration:g} s; effects: {', '.join(effects) or 'none'})"
+    )
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from .outputs import write_run
+    from .scene import load_scene
+    from .simulate import simulate
+
+    sc = load_scene(args.scene)  # a bad scene stops here: nothing is written
+    out = Path(args.out) if args.out else Path("outputs") / Path(args.scene).stem
+    res = simulate(sc)
+    written = write_run(res, out, progress=sys.stderr.isatty())
+    rel = res.first("slip_start")
+    ej = res.first("ejection")
+    print(
+        f"{sc.name}: "
+        + (f"slip starts at t = {rel.t:.4f} s (T_ext = {rel.T_ext:.5f} T0)" if rel else "no slip")
+        + (f"; coin ejected at t = {ej.t:.4f} s (r_c = {ej.r_c:.4f})" if ej else "; coin held")
+    )
+    for p in written:
+        print(f"wrote {p}")
+    if res.error:
+        print(f"ctrt-sim: error: {res.error}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="ctrt-sim",
@@ -42,6 +87,19 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--rtol", type=float, default=1e-8)
     s.add_argument("--out", default=None, help="folder for profile.png")
     s.set_defaults(func=_cmd_solve)
+
+    r = sub.add_parser(
+        "run",
+        help="simulate a push scene; writes summary.json, the time series"
+        " and the outputs the scene asks for",
+    )
+    r.add_argument("scene", help="scene file (TOML)")
+    r.add_argument("--out", default=None, help="output folder (default outputs/<scene name>)")
+    r.set_defaults(func=_cmd_run)
+
+    v = sub.add_parser("validate", help="check a scene file without running it")
+    v.add_argument("scene")
+    v.set_defaults(func=_cmd_validate)
     return p
 
 

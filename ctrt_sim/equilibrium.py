@@ -69,6 +69,14 @@ class Equilibrium:
             f"T_top={self.T_top:.6g} T_bottom={self.T_bottom:.6g} mu_c={self.mu_c:.6g} [{flag}]"
         )
 
+    def rim_radius(self) -> float:
+        """Deformed radius ``R(r_m)`` of the held edge, in coin radii."""
+        if isinstance(self.material, Hookean):
+            A3, B3 = hk.region3_coeffs(self.r_h, self.R_h)
+            return A3 * self.r_m + B3 / self.r_m
+        _, b_m, _ = sh.region3(self.material, self.q, math.log(self.r_m / self.r_h), self.rtol)
+        return b_m * self.r_m
+
     def profile(self, n: int = 200) -> Profile:
         """``R(r)``, tensions and thickness on ``n`` points per region."""
         import numpy as np
@@ -314,6 +322,17 @@ def _widen(g, x0, lo, hi, d):
 
 
 # ----------------------------------------------------------------------------- public API
+
+
+def state_from_q(
+    r_c: float, q: float, *, material="neo-hookean", r_m: float = 1.2, rtol: float = 1e-8
+) -> Equilibrium:
+    """The state with hole hoop stretch ``q = R_h/r_h`` (shooting, any material).
+
+    Used by the rate-dependent slip, whose algebraic unknown is ``q``.
+    """
+    mat = get_material(material)
+    return _guard(lambda: _general_state(mat, r_c, q, r_m, rtol))
 
 
 def T_max(r_c: float, *, material="neo-hookean", r_m: float = 1.2, rtol: float = 1e-8) -> float:

@@ -315,9 +315,9 @@ def solve_bvp_formulation(r_c, T_ext, r_m=1.2, tol=1e-8):
     and ``r = r_h + x (r_m - r_h)`` in region 3, giving four first-order ODEs for
     ``(R2, R2', R3, R3')`` (derivatives in ``r``) with the hole radius ``r_h`` the unknown
     parameter. Boundary conditions: ``R2(0) = 1``; ``W_1 = 0`` on both sides of the hole;
-    ``R3(0) = R2(1)``; ``T_r(r_m) = T_ext``. Initial guess: linear profiles with
-    ``r_h ~ 0.7`` (moved to lie inside ``(r_c, r_m)``). ``tol`` is solve_bvp's residual
-    tolerance (also used for the boundary conditions).
+    ``R3(0) = R2(1)``; ``T_r(r_m) = T_ext``. Initial guess: linear profiles of unit
+    slope crossing at ``r_h = (1 + r_c)/2`` (about 0.7 for the usual ``r_c``). ``tol`` is
+    solve_bvp's residual tolerance (also used for the boundary conditions).
     Returns ``{"r_h", "R_h", "mu_c", "nfev"}``.
     """
     r_c, T_ext, r_m, tol = _check(r_c, T_ext, r_m, tol, "tol")
@@ -352,18 +352,19 @@ def solve_bvp_formulation(r_c, T_ext, r_m=1.2, tol=1e-8):
             )
         )
 
-    # Initial guess: hole at r_h ~ 0.7 with R_h ~ r_h; straight lines from R = 1 at the
-    # coin edge down to R_h, then out to the rim with unit slope.
-    r_h0 = min(max(0.7, r_c + 0.3 * (r_m - r_c)), r_c + 0.7 * (r_m - r_c))
-    R_h0 = min(r_h0, 0.95)
+    # Initial guess: the unloaded sheet folded with unit slopes, R = 1 - (r - r_c) under the
+    # coin and R = r beyond the hole. It meets every boundary condition at T_ext = 0 except
+    # the ODE itself; the hole is where the two lines cross, r_h = (1 + r_c)/2 (~0.7-0.75
+    # for the usual r_c ~ 0.4-0.5).
+    r_h0 = min(0.5 * (1.0 + r_c), 0.5 * (r_c + r_m))
+    R_h0 = 1.0 - (r_h0 - r_c)
     x = np.linspace(0.0, 1.0, 21)
-    slope2 = (R_h0 - 1.0) / (r_h0 - r_c)
     y0 = np.vstack(
         (
             1.0 + x * (R_h0 - 1.0),
-            np.full_like(x, slope2),
+            np.full_like(x, (R_h0 - 1.0) / (r_h0 - r_c)),
             R_h0 + x * (r_m - r_h0),
-            np.ones_like(x),
+            np.full_like(x, (r_m - R_h0) / (r_m - r_h0)),
         )
     )
 
@@ -373,13 +374,16 @@ def solve_bvp_formulation(r_c, T_ext, r_m=1.2, tol=1e-8):
         except (ZeroDivisionError, OverflowError, FloatingPointError, np.linalg.LinAlgError) as e:
             raise SolverError(f"r_c = {r_c:g}, T_ext = {T_ext:g}: solve_bvp failed ({e})") from None
     if not sol.success:
-        raise SolverError(f"r_c = {r_c:g}, T_ext = {T_ext:g}: solve_bvp failed ({sol.message})")
+        raise SolverError(
+            f"r_c = {r_c:g}, T_ext = {T_ext:g}: solve_bvp found no folded equilibrium "
+            f"({sol.message}); T_ext may be at or above T_max(r_c)"
+        )
     r_h = float(sol.p[0])
     R2, Rp2, R3, Rp3 = sol.y
     if not (r_c < r_h < r_m and np.all(Rp2 < 0.0) and np.all(Rp3 > 0.0) and np.all(R3 > 0.0)):
         raise SolverError(
             f"r_c = {r_c:g}, T_ext = {T_ext:g}: solve_bvp converged to a non-folded or "
-            f"unphysical state (r_h = {r_h:.6g})"
+            f"unphysical state (r_h = {r_h:.6g}); T_ext may be at or above T_max(r_c)"
         )
     return {
         "r_h": r_h,

@@ -32,9 +32,11 @@ polynomial through the Chebyshev-Gauss-Lobatto nodes; the energy integrals use
 (``s = -1`` in region 2, ``s = +1`` in region 3) the integrand is analytic on each
 closed interval and the discrete answer converges exponentially in ``N``. Unknowns:
 the nodal values (except ``R(r_c) = 1``; the fold node is shared) and ``r_h``.
-Pi is minimised by Newton's method with a backtracking line search on Pi itself;
-the gradient is analytic and the Hessian is the complex-step derivative of the
-analytic gradient (exact to rounding).
+Pi is minimised by Newton's method with a backtracking line search on Pi itself,
+on a ladder of degrees (each level started from the previous one). The gradient is
+analytic; the Hessian is analytic in the nodal values, and its ``r_h`` row/column is
+the complex-step derivative of the analytic gradient (exact to rounding). Accuracy
+is stated by refinement: the two finest levels (N = 64, 80) agree to ~1e-11.
 
 Outputs: ``r_h``, ``R_h = R(r_h)`` and the capstan friction
 
@@ -46,11 +48,47 @@ with ``l1(r_c+) = -R'(r_c+)`` from the spectral derivative of region 2 at ``r_c`
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.polynomial.legendre import leggauss
+
+# Small dense linear algebra is done with ``np.einsum`` and plain array operations, not
+# BLAS/LAPACK: multithreaded BLAS on matrices this small (<= 161 x 161) spends far more
+# time synchronising threads than computing, and erratically so on a busy machine.
+
+
+def _mv(A, v):
+    return np.einsum("ij,j->i", A, v)
+
+
+def _norm(v):
+    return float(np.sqrt(np.sum(v * v)))
+
+
+def _cholesky_solve(H, g):
+    """Solve ``H x = g`` for symmetric ``H`` by Cholesky; raises ``LinAlgError`` if ``H`` is
+    not positive definite."""
+    A = np.array(H, dtype=float)
+    n = A.shape[0]
+    for k in range(n):
+        d = A[k, k]
+        if not d > 0.0:
+            raise np.linalg.LinAlgError("not positive definite")
+        A[k, k] = math.sqrt(d)
+        A[k + 1 :, k] /= A[k, k]
+        c = A[k + 1 :, k]
+        A[k + 1 :, k + 1 :] -= c[:, None] * c[None, :]
+    y = np.array(g, dtype=float)
+    for k in range(n):  # L y = g
+        y[k] /= A[k, k]
+        y[k + 1 :] -= A[k + 1 :, k] * y[k]
+    for k in range(n - 1, -1, -1):  # L^T x = y
+        y[k] = (y[k] - np.sum(A[k + 1 :, k] * y[k + 1 :])) / A[k, k]
+    return y
+
 
 # ----------------------------------------------------------------------------- material
 
@@ -92,7 +130,9 @@ class ChebBasis:
         self.D = self._diff_matrix()
         self.t, self.w = leggauss(self.M)
         self.P = self.interp_matrix(self.t)
-        self.PD = self.P @ self.D  # exact: D R is a degree N-1 polynomial's nodal values
+        self.PD = np.einsum(
+            "qk,kj->qj", self.P, self.D
+        )  # exact: D R is a degree N-1 polynomial's nodal values
 
     def _diff_matrix(self):
         x, c = self.xi, self.bw
@@ -116,12 +156,25 @@ class ChebBasis:
         return A
 
 
+@functools.cache
+def get_basis(N: int, M: int | None = None) -> ChebBasis:
+    """Cached :class:`ChebBasis` (the matrices depend on ``N`` and ``M`` only)."""
+    return ChebBasis(N, M)
+
+
 # ----------------------------------------------------------------------------- the problem
 
 
 @dataclass
 class RefState:
-    """A converged discrete minimiser (lengths in coin radii, tensions in T0)."""
+    """A converged discrete minimiser (lengths in coin radii, tensions in T0 = 4 G h0).
+
+    Besides the outputs it carries the diagnostics that are *not* imposed and so test
+    the solution: ``l1_hole`` (both sides of the fold; should equal ``(R_h/r_h)^-1/2``,
+    where ``W_1 = 0``), ``T_rim`` (should equal ``T_ext``), ``mu_c_flux`` (``T_bottom``
+    from the discrete reaction ``dPi/dR(r_c) = r_c W_1`` instead of the slope) and
+    ``min_hessian_eig`` (> 0: a strict local minimum).
+    """
 
     r_c: float
     T_ext: float
@@ -140,6 +193,9 @@ class RefState:
     T_rim: float  # W_1/(4 l2) at r_m from the discrete solution (natural BC)
     mu_c_flux: float  # mu_c with T_bottom from the discrete reaction dPi/dR(r_c)
     x: np.ndarray = field(repr=False)
+
+
+A_MIN = 1e-6  # iterates with a stretch below this at a quadrature point are rejected
 
 
 class PocketEnergy:
@@ -163,8 +219,8 @@ class PocketEnergy:
         b = self.b
         J = 0.5 * (beta - alpha)
         r = alpha + J * (1.0 + b.t)
-        a = s * (b.PD @ R) / J
-        lam = (b.P @ R) / r
+        a = s * _mv(b.PD, R) / J
+        lam = _mv(b.P, R) / r
         return J, r, a, lam
 
     def valid(self, x) -> bool:
@@ -174,9 +230,9 @@ class PocketEnergy:
             return False
         for R, al, be, s in ((R2, self.r_c, r_h, -1.0), (R3, r_h, self.r_m, 1.0)):
             _, _, a, lam = self._region(R, al, be, s)
-            if not (np.all(a > 0.0) and np.all(lam > 0.0)):
+            if not (np.all(a > A_MIN) and np.all(lam > A_MIN)):
                 return False
-        return True
+        return bool(np.isfinite(self.energy(x)))
 
     def energy(self, x):
         R2, R3, r_h = self.split(x)
@@ -190,7 +246,7 @@ class PocketEnergy:
         bs = self.b
         J, r, a, lam = self._region(R, alpha, beta, s)
         w1, w2, ww = W1(a, lam), W2(a, lam), W(a, lam)
-        gR = bs.PD.T @ (s * bs.w * r * w1) + bs.P.T @ (bs.w * J * w2)
+        gR = _mv(bs.PD.T, s * bs.w * r * w1) + _mv(bs.P.T, bs.w * J * w2)
         dJ = 0.5 * (dbeta - dalpha)
         dr = dalpha + dJ * (1.0 + bs.t)
         da = -a * dJ / J
@@ -213,17 +269,40 @@ class PocketEnergy:
         g[2 * N] = h2 + h3
         return g, g2[0]
 
+    def _region_hess(self, R, alpha, beta, s):
+        """Second derivatives of one region's energy with respect to its nodal values."""
+        bs = self.b
+        J, r, a, lam = self._region(R, alpha, beta, s)
+        ia, ib = 1.0 / a, 1.0 / lam
+        w11 = 1.0 + 3.0 * ia**4 * ib**2
+        w12 = 2.0 * ia**3 * ib**3
+        w22 = 1.0 + 3.0 * ia**2 * ib**4
+        d11 = (bs.w * r * w11 / J)[:, None]
+        d12 = (s * bs.w * w12)[:, None]
+        d22 = (bs.w * J * w22 / r)[:, None]
+        A, B = bs.PD, bs.P
+        return np.einsum("qi,qj->ij", A, d11 * A + d12 * B) + np.einsum(
+            "qi,qj->ij", B, d12 * A + d22 * B
+        )
+
     def hessian(self, x):
-        """Complex-step derivative of the analytic gradient: ``H[:, k] = Im g(x + i h e_k) / h``."""
-        n = x.size
-        H = np.empty((n, n))
+        """Hessian of :meth:`energy`: analytic in the nodal values; the ``r_h`` row and
+        column are the complex-step derivative ``Im g(x + i h e_rh) / h`` of the analytic
+        gradient (exact to rounding)."""
+        N = self.N
+        R2, R3, r_h = self.split(x)
+        H = np.zeros((2 * N + 1, 2 * N + 1))
+        H[:N, :N] += self._region_hess(R2, self.r_c, r_h, -1.0)[1:, 1:]
+        H3 = self._region_hess(R3, r_h, self.r_m, 1.0)
+        H3[-1, -1] -= 4.0 * self.T_ext
+        H[N - 1 : 2 * N, N - 1 : 2 * N] += H3
         h = 1e-30
         xc = x.astype(complex)
-        for k in range(n):
-            xc[k] += 1j * h
-            H[:, k] = np.imag(self.grad(xc)[0]) / h
-            xc[k] = x[k]
-        return 0.5 * (H + H.T)
+        xc[2 * N] += 1j * h
+        col = np.imag(self.grad(xc)[0]) / h
+        H[:, 2 * N] = col
+        H[2 * N, :] = col
+        return H
 
 
 def initial_guess(r_c: float, r_m: float, N: int, r_h: float | None = None):
@@ -241,18 +320,19 @@ def initial_guess(r_c: float, r_m: float, N: int, r_h: float | None = None):
 
 def prolong(x, N_old: int, N_new: int):
     """Interpolate a solution vector from degree ``N_old`` to ``N_new`` (same ``r_h``)."""
-    old = ChebBasis(N_old, 4)
+    old = get_basis(N_old)
     xi_new = -np.cos(np.pi * np.arange(N_new + 1) / N_new)
     A = old.interp_matrix(xi_new)
     R2 = np.concatenate([[1.0], x[:N_old]])
     R3 = np.concatenate([x[N_old - 1 : N_old], x[N_old : 2 * N_old]])
-    return np.concatenate([(A @ R2)[1:], (A @ R3)[1:], [x[2 * N_old]]])
+    return np.concatenate([_mv(A, R2)[1:], _mv(A, R3)[1:], [x[2 * N_old]]])
 
 
-def minimise(prob: PocketEnergy, x0, maxiter: int = 100, tol: float = 1e-14):
-    """Damped Newton on ``Pi``: step ``-H^-1 g`` (a steepest-descent step if ``H`` is not
-    positive definite), halved until the iterate is admissible (``l1, l2 > 0``,
-    ``r_c < r_h < r_m``) and ``Pi`` decreases (Armijo), or ``|g|`` halves.
+def minimise(prob: PocketEnergy, x0, maxiter: int = 200, tol: float = 1e-13):
+    """Damped Newton on ``Pi``: step ``-H^-1 g`` (the Hessian's spectrum shifted positive
+    where it is not positive definite), halved until the iterate is admissible
+    (``l1, l2 > A_MIN`` at every quadrature point, ``r_c < r_h < r_m``) and either ``Pi``
+    decreases (Armijo) or ``|g|`` halves.
 
     Returns ``(x, iterations)``; stops when the Newton step is below ``tol`` (max norm).
     """
@@ -264,19 +344,20 @@ def minimise(prob: PocketEnergy, x0, maxiter: int = 100, tol: float = 1e-14):
     for it in range(1, maxiter + 1):
         H = prob.hessian(x)
         try:
-            np.linalg.cholesky(H)
-            dx = -np.linalg.solve(H, g)
-        except np.linalg.LinAlgError:
-            dx = -g / max(np.linalg.norm(g), 1e-300) * 0.1
-        slope = float(g @ dx)
+            dx = -_cholesky_solve(H, g)
+        except np.linalg.LinAlgError:  # not convex here: shift the spectrum (modified Newton)
+            lam, V = np.linalg.eigh(H)
+            lam = np.maximum(lam, 0.0) + 1e-3 * lam[-1]
+            dx = -V @ ((V.T @ g) / lam)
+        slope = float(np.sum(g * dx))
         step = 1.0
-        gn = np.linalg.norm(g)
+        gn = _norm(g)
         while True:
             xn = x + step * dx
             if prob.valid(xn):
                 En = prob.energy(xn)
                 gnew = prob.grad(xn)[0]
-                if En <= E + 1e-4 * step * slope or np.linalg.norm(gnew) <= 0.5 * gn:
+                if En <= E + 1e-4 * step * slope or _norm(gnew) <= 0.5 * gn:
                     break
             step *= 0.5
             if step < 1e-12:
@@ -288,10 +369,19 @@ def minimise(prob: PocketEnergy, x0, maxiter: int = 100, tol: float = 1e-14):
 
 
 def solve(
-    r_c: float, T_ext: float, r_m: float = 1.2, N: int = 24, x0=None, M: int | None = None
+    r_c: float,
+    T_ext: float,
+    r_m: float = 1.2,
+    N: int = 24,
+    x0=None,
+    M: int | None = None,
+    spectrum: bool = True,
 ) -> RefState:
-    """Minimise the degree-``N`` discrete ``Pi`` (from ``x0`` or :func:`initial_guess`)."""
-    basis = ChebBasis(N, M)
+    """Minimise the degree-``N`` discrete ``Pi`` (from ``x0`` or :func:`initial_guess`).
+
+    ``spectrum``: compute the smallest Hessian eigenvalue at the minimiser (else nan).
+    """
+    basis = get_basis(N, M)
     prob = PocketEnergy(r_c, T_ext, r_m, basis)
     if x0 is None:
         x0 = initial_guess(r_c, r_m, N)
@@ -305,11 +395,13 @@ def solve(
     T_bot = W1(a_c, L) / (4.0 * L)
     # variational reaction at the fixed node: dPi/dR(r_c) = r_c W_1(l1(r_c+), L)
     T_bot_flux = g_c / r_c / (4.0 * L)
+    if not (T_bot > 0.0 and T_bot_flux > 0.0):
+        raise RuntimeError("converged to a state with no tension under the coin edge")
     a_h2 = -(basis.D[-1] @ R2) / J2
     a_h3 = (basis.D[0] @ R3) / (0.5 * (r_m - r_h))
     a_m = (basis.D[-1] @ R3) / (0.5 * (r_m - r_h))
     b_m = R3[-1] / r_m
-    eig = np.linalg.eigvalsh(prob.hessian(x))
+    eig_min = float(np.linalg.eigvalsh(prob.hessian(x))[0]) if spectrum else math.nan
     return RefState(
         r_c=r_c,
         T_ext=T_ext,
@@ -322,8 +414,8 @@ def solve(
         mu_c=math.log(T_top / T_bot) / math.pi,
         energy=float(prob.energy(x)),
         iterations=it,
-        grad_norm=float(np.linalg.norm(g)),
-        min_hessian_eig=float(eig[0]),
+        grad_norm=_norm(g),
+        min_hessian_eig=eig_min,
         l1_hole=(float(a_h2), float(a_h3)),
         T_rim=float(W1(a_m, b_m) / (4.0 * b_m)),
         mu_c_flux=math.log(T_top / T_bot_flux) / math.pi,
@@ -331,32 +423,53 @@ def solve(
     )
 
 
-DEFAULT_LEVELS = (8, 12, 16, 24, 32, 40)
+DEFAULT_LEVELS = (16, 24, 32, 48, 64, 80)
 
 
 def solve_refined(
-    r_c: float, T_ext: float, r_m: float = 1.2, levels=DEFAULT_LEVELS
+    r_c: float, T_ext: float, r_m: float = 1.2, levels=DEFAULT_LEVELS, r_h_guess=None
 ) -> list[RefState]:
     """Solve on a sequence of degrees ``levels``, each started from the previous solution.
 
-    Returns the states, coarsest first; the last two give the convergence estimate.
+    The coarsest level starts from :func:`initial_guess`; should Newton fail from there
+    (close to ``T_max`` the fold is thin and far from the guess), it is reached by
+    continuation in ``T_ext`` from the rest state. Returns the states, coarsest first.
     """
-    out = []
-    x = None
-    for k, N in enumerate(levels):
-        if k > 0:
-            x = prolong(out[-1].x, levels[k - 1], N)
-        out.append(solve(r_c, T_ext, r_m, N, x0=x))
+    N0 = levels[0]
+    try:
+        first = solve(
+            r_c, T_ext, r_m, N0, x0=initial_guess(r_c, r_m, N0, r_h_guess), spectrum=False
+        )
+    except (RuntimeError, ValueError):
+        x = initial_guess(r_c, r_m, N0, r_h_guess)
+        for T in np.linspace(0.0, T_ext, 21):
+            first = solve(r_c, float(T), r_m, N0, x0=x, spectrum=False)
+            x = first.x
+    out = [first]
+    for k in range(1, len(levels)):
+        x = prolong(out[-1].x, levels[k - 1], levels[k])
+        last = k == len(levels) - 1
+        out.append(solve(r_c, T_ext, r_m, levels[k], x0=x, spectrum=last))
     return out
 
 
-def reference(r_c: float, T_ext: float, r_m: float = 1.2, levels=DEFAULT_LEVELS):
+def reference(r_c: float, T_ext: float, r_m: float = 1.2, levels=DEFAULT_LEVELS, r_h_guess=None):
     """``(finest state, error estimate)``; the estimate is the largest relative change of
     ``r_h``, ``R_h``, ``mu_c`` between the two finest levels."""
-    states = solve_refined(r_c, T_ext, r_m, levels)
+    states = solve_refined(r_c, T_ext, r_m, levels, r_h_guess)
     a, b = states[-2], states[-1]
     err = max(abs(getattr(b, k) - getattr(a, k)) / abs(getattr(b, k)) for k in QUANTITIES)
     return b, err
 
 
 QUANTITIES = ("r_h", "R_h", "mu_c")
+
+
+if __name__ == "__main__":  # convergence table: python tests/energy_reference.py
+    for rc, T in [(0.5, 0.0), (0.5, 0.1), (0.2, 0.0), (0.2, 0.15), (0.35, 0.08)]:
+        for st in solve_refined(rc, T):
+            print(
+                f"r_c={rc:<5g} T_ext={T:<5g} N={st.N:<3d} r_h={st.r_h:.15f} "
+                f"R_h={st.R_h:.15f} mu_c={st.mu_c:.15f} mu_c(flux)={st.mu_c_flux:.15f} "
+                f"T_rim-T_ext={st.T_rim - T:+.1e} newton={st.iterations}"
+            )

@@ -1,0 +1,269 @@
+"""The release as an animation: GIF or MP4 by the file's extension (DESIGN.md 6a).
+
+Left: a cross-section through the coin's axis, to scale in coin radii: the
+coin, region 1 across its top, the wrap around its edge, region 2 under it to
+the hole at ``R_h``, the fold, region 3 out to the held rim, the sheet coloured
+by its thickness ``h/h0``. Right: the push ``T_ext(t)`` and ``mu_c(t)`` against
+``mu_s`` and ``mu_k``, the present time marked; the phase is written on the
+frame. Every cascade sub-state gets a frame; the ejection shows the coin
+dropping. matplotlib and imageio are imported only here.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+
+GAP = 0.05  # drawing offset between sheet layers (coin radii); not to scale
+Z_BOT = -1.3  # bottom of the cup (coin radii)
+N_DROP = 16  # frames of the coin falling after ejection
+MAX_SLIP_FRAMES = 60
+
+
+def _frames(res, fps):
+    """Indices into ``res.rows`` to draw: the clock at ``fps`` plus every slip sub-state."""
+    rows = res.rows
+    slip = [i for i, r in enumerate(rows) if r["phase"] == "slip"]
+    if len(slip) > MAX_SLIP_FRAMES:
+        slip = [slip[int(j)] for j in np.linspace(0, len(slip) - 1, MAX_SLIP_FRAMES)]
+    keep = set(slip)
+    nxt = 0.0
+    for i, r in enumerate(rows):
+        if r["phase"] == "stick" and r["t_s"] >= nxt - 1e-12:
+            keep.add(i)
+            nxt = r["t_s"] + 1.0 / fps
+        if r["phase"] == "ejected":
+            keep.add(i)
+    return sorted(keep)
+
+
+def _section(e, tc):
+    """Polyline ``(x, z, h)`` of the right half of the sheet for state ``e``."""
+    p = e.profile(60)
+    z1, z2, z3 = tc / 2 + GAP / 2, -(tc / 2 + GAP / 2), -(tc / 2 + 1.5 * GAP)
+    xs, zs, hs = [], [], []
+    m1, m2, m3 = (p.region == k for k in (1, 2, 3))
+    xs += list(p.R[m1])
+    zs += [z1] * m1.sum()
+    hs += list(p.thickness[m1])
+    th = np.linspace(math.pi / 2, -math.pi / 2, 12)  # wrap around the coin's edge
+    rad = tc / 2 + GAP / 2
+    xs += list(1 + rad * np.cos(th))
+    zs += list(rad * np.sin(th))
+    hs += [p.thickness[m1][-1]] * 6 + [p.thickness[m2][0]] * 6
+    xs += list(p.R[m2])
+    zs += [z2] * m2.sum()
+    hs += list(p.thickness[m2])
+    th = np.linspace(math.pi / 2, 3 * math.pi / 2, 10)  # the fold at the hole
+    xs += list(e.R_h + GAP / 2 * np.cos(th))
+    zs += list(-(tc / 2 + GAP) + GAP / 2 * np.sin(th))
+    hs += [p.thickness[m2][-1]] * 10
+    xs += list(p.R[m3])
+    zs += [z3] * m3.sum()
+    hs += list(p.thickness[m3])
+    return np.array(xs), np.array(zs), np.array(hs)
+
+
+def _segments(x, z):
+    pts = np.column_stack([x, z])
+    return np.stack([pts[:-1], pts[1:]], axis=1)
+
+
+def render_animation(res, path, fps: int = 20, progress: bool = False, dpi: int = 80) -> None:
+    """Render ``res`` (a :class:`~ctrt_sim.simulate.Result`) to ``path`` (.gif or .mp4)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import imageio.v2 as iio
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Rectangle
+
+    from .equilibrium import equilibrium
+
+    sc = res.scene
+    kw = dict(material=sc.material, r_m=sc.r_m, rtol=max(sc.rtol, 1e-8))
+    tc = (
+        sc.units.coin_thickness_mm / sc.units.coin_radius_mm
+        if sc.units and sc.units.coin_thickness_mm
+        else 0.14
+    )
+    rows = res.rows
+    idx = _frames(res, fps)
+    states = {}
+    for i in idx:
+        r = rows[i]
+        if r["phase"] != "ejected":
+            states[i] = equilibrium(r["r_c"], r["T_ext_T0"], **kw)
+    hmin = min(float(np.min(e.profile(60).thickness)) for e in states.values()) if states else 0.1
+    R_max = max(e.rim_radius() for e in states.values()) if states else sc.r_m
+
+    fig = plt.figure(figsize=(10, 5), dpi=dpi)
+    gs = fig.add_gridspec(
+        2,
+        2,
+        width_ratios=[1.35, 1],
+        left=0.08,
+        right=0.98,
+        top=0.88,
+        bottom=0.1,
+        wspace=0.22,
+        hspace=0.45,
+    )
+    ax = fig.add_subplot(gs[:, 0])
+    axT = fig.add_subplot(gs[0, 1])
+    axm = fig.add_subplot(gs[1, 1])
+    fig.suptitle(
+        f"{sc.name}  ({sc.material!r}, r_c = {sc.r_c:g}, mu_s = {sc.mu_s:g}, "
+        f"mu_k = {sc.mu_k:g}" + (f", drag = {sc.drag:g}" if sc.drag else "") + ")",
+        fontsize=10,
+    )
+    ax.set_xlim(-R_max - 0.15, R_max + 0.15)
+    ax.set_ylim(Z_BOT - 0.1, 0.45)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"deformed radius $R/R_c$ (to scale)")
+    ax.set_ylabel(r"height $z/R_c$")
+    ax.set_title("cross-section through the coin's axis\n(sheet layers drawn apart)", fontsize=9)
+    coin = Rectangle((-1, -tc / 2), 2, tc, color="0.55", zorder=3)
+    ax.add_patch(coin)
+    (cup_l,) = ax.plot([], [], color="0.3", lw=2)
+    (cup_r,) = ax.plot([], [], color="0.3", lw=2)
+    ax.plot([-R_max, R_max], [Z_BOT, Z_BOT], color="0.3", lw=2)
+    norm = plt.Normalize(vmin=hmin, vmax=1.0)
+    lc = LineCollection([], cmap="viridis", norm=norm, lw=4, zorder=4)
+    ax.add_collection(lc)
+    (relaxed,) = ax.plot([], [], color="0.5", lw=2, ls="--", zorder=4)
+    cb = fig.colorbar(lc, ax=ax, orientation="horizontal", fraction=0.05, pad=0.14)
+    cb.set_label(r"sheet thickness $h/h_0$")
+    phase_txt = ax.text(
+        0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=11, weight="bold"
+    )
+    state_txt = ax.text(
+        0.5,
+        0.06,
+        "",
+        transform=ax.transAxes,
+        va="bottom",
+        ha="center",
+        fontsize=8,
+        family="monospace",
+    )
+
+    t_all = np.array([r["t_s"] for r in rows])
+    T_all = np.array([r["T_ext_T0"] for r in rows])
+    t_push = np.linspace(0, sc.push.duration, 400)
+    axT.plot(t_push, [sc.push.T_ext(t) for t in t_push], color="0.7", lw=1, label="push profile")
+    axT.plot(t_all, T_all, color="tab:blue", lw=1.5, label="simulated")
+    rel = res.first("slip_start")
+    if rel:
+        axT.axhline(rel.T_ext, color="tab:red", ls=":", lw=1, label="release tension")
+    axT.set(xlabel="time $t$ (s)", ylabel=r"edge tension $T_{ext}/T_0$", title="the push")
+    axT.legend(fontsize=7, loc="upper left")
+    (tT,) = axT.plot([], [], "o", color="k")
+    tline = axT.axvline(0, color="k", lw=0.8)
+
+    mu_all = np.array([np.nan if r["mu_c"] is None else r["mu_c"] for r in rows])
+    mu_top = max(1.5, 2.0 * sc.mu_s)
+    stick = np.array([r["phase"] == "stick" for r in rows])
+    axm.plot(t_all[stick], mu_all[stick], ".", ms=2, color="tab:green", label=r"$\mu_c$ (stick)")
+    axm.plot(
+        t_all[~stick],
+        mu_all[~stick],
+        ".",
+        ms=3,
+        color="tab:purple",
+        label=r"$\mu_c$ (slip cascade)",
+    )
+    axm.axhline(sc.mu_s, color="tab:red", ls="--", lw=1, label=rf"$\mu_s$ = {sc.mu_s:g}")
+    if sc.mu_k != sc.mu_s:
+        axm.axhline(sc.mu_k, color="tab:orange", ls=":", lw=1, label=rf"$\mu_k$ = {sc.mu_k:g}")
+    axm.set(
+        xlabel="time $t$ (s)",
+        ylabel=r"required friction $\mu_c$",
+        ylim=(0, mu_top),
+        xlim=axT.get_xlim(),
+        title=r"capstan: holds while $\mu_c \leq \mu$",
+    )
+    axm.legend(fontsize=7, loc="upper left", ncol=2)
+    (mdot,) = axm.plot([], [], "o", color="k")
+    mline = axm.axvline(0, color="k", lw=0.8)
+
+    def cup(Rm):
+        cup_l.set_data([-Rm, -Rm], [Z_BOT, -(tc / 2 + 1.5 * GAP)])
+        cup_r.set_data([Rm, Rm], [Z_BOT, -(tc / 2 + 1.5 * GAP)])
+
+    def grab():
+        fig.canvas.draw()
+        return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+    frames = []
+    total = len(idx) + (N_DROP if res.ejected else 0)
+    ej = res.first("ejection")
+    for n, i in enumerate(idx):
+        r = rows[i]
+        t = r["t_s"]
+        tline.set_xdata([t, t])
+        mline.set_xdata([t, t])
+        tT.set_data([t], [r["T_ext_T0"]])
+        if r["phase"] == "ejected":
+            continue
+        e = states[i]
+        x, z, h = _section(e, tc)
+        segs = np.concatenate([_segments(x, z), _segments(-x, z)])
+        hh = np.concatenate([0.5 * (h[1:] + h[:-1])] * 2)
+        lc.set_segments(segs)
+        lc.set_array(hh)
+        cup(e.rim_radius())
+        mu = min(e.mu_c, mu_top * 0.98)
+        mdot.set_data([t], [mu])
+        if r["phase"] == "stick":
+            phase_txt.set_text("STICK: the pocket holds")
+            phase_txt.set_color("tab:green")
+        else:
+            phase_txt.set_text("SLIP: rubber slides over the coin's edge")
+            phase_txt.set_color("tab:purple")
+        state_txt.set_text(
+            f"t = {t:.4f} s   T_ext = {r['T_ext_T0']:.4f} T0\n"
+            f"r_c = {e.r_c:.4f}   R_h = {e.R_h:.4f}   mu_c = {e.mu_c:.3f}"
+        )
+        frames.append(grab())
+        if progress:
+            print(f"\rrendering frame {n + 1}/{total}", end="", file=sys.stderr, flush=True)
+    if res.ejected:
+        Rm = sc.r_m * 1.25
+        last = [states[i] for i in idx if i in states]
+        if last:
+            Rm = last[-1].rim_radius()
+        lc.set_segments([])
+        relaxed.set_data([-Rm, Rm], [0.0, 0.0])
+        cup(Rm)
+        for j in range(N_DROP):
+            u = (j + 1) / N_DROP
+            zc = -tc / 2 - 0.12 + (Z_BOT + tc / 2 + 0.12) * u * u
+            coin.set_y(zc)
+            phase_txt.set_text("EJECTED: the coin drops into the cup")
+            phase_txt.set_color("tab:red")
+            state_txt.set_text(
+                f"t = {ej.t:.4f} s   T_ext = {ej.T_ext:.4f} T0   r_c = {ej.r_c:.4f}\n"
+                "fold gone: the sheet relaxes, unfolded (dashed)"
+            )
+            frames.append(grab())
+            if progress:
+                print(
+                    f"\rrendering frame {len(idx) + j + 1}/{total}",
+                    end="",
+                    file=sys.stderr,
+                    flush=True,
+                )
+    if progress:
+        print(file=sys.stderr)
+    plt.close(fig)
+    path = str(path)
+    if path.lower().endswith(".gif"):
+        iio.mimsave(path, frames, duration=1000.0 / fps, loop=0)
+    else:
+        with iio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=16) as w:
+            for f in frames:
+                w.append_data(f)
