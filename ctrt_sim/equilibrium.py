@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 from . import hookean as hk
 from . import shooting as sh
-from .errors import InputError, NoEquilibriumError, SolverError
+from .errors import CtrtError, InputError, NoEquilibriumError, SolverError
 from .materials import Hookean, Material, get_material
 
 RTOL_RANGE = (1e-12, 1e-2)
@@ -225,7 +225,7 @@ def _guard(fn):
     """Turn integrator failures into typed errors (never a raw traceback)."""
     try:
         return fn()
-    except (SolverError, NoEquilibriumError):
+    except CtrtError:
         raise
     except (ZeroDivisionError, OverflowError, ValueError) as e:
         raise SolverError(f"numerical failure in the shooting solve: {e}") from None

@@ -127,12 +127,12 @@ def _check_value(path, v, kind, check, errs):
                 "range": lambda: lim[0] <= v <= lim[1],
             }[op]()
             if not ok:
-                what = {
-                    "open": f"must be in ({lim[0]:g}, {lim[1]:g})",
-                    "gt": f"must be > {lim[0]:g}",
-                    "ge": f"must be >= {lim[0]:g}",
-                    "range": f"must be in [{lim[0]:g}, {lim[1]:g}]",
-                }[op]
+                if op == "open":
+                    what = f"must be in ({lim[0]:g}, {lim[1]:g})"
+                elif op == "range":
+                    what = f"must be in [{lim[0]:g}, {lim[1]:g}]"
+                else:
+                    what = f"must be {'>' if op == 'gt' else '>='} {lim[0]:g}"
                 errs.append(f"{path} = {_fmt(v)}: {what}")
                 return None
         return v

@@ -243,22 +243,21 @@ class Stepper:
 
         def mu_of(x):
             try:
-                seen[x] = equilibrium(x, T, **kw)
-                return seen[x].mu_c
+                e = equilibrium(x, T, **kw)
             except NoEquilibriumError:
                 return math.inf
+            if not e.valid:  # e.g. a Hookean fold with R' >= 0: no pocket to hold
+                return math.inf
+            seen[x] = e
+            return e.mu_c
 
         def tmax_of(x):
             return T_max(x, **kw)
 
         c = run_cascade(r_c, T, mu_of, tmax_of, sc.mu_k, direction, self.n_sub)
         for x, _ in c.states:
-            if x not in seen:
-                try:
-                    seen[x] = equilibrium(x, T, **kw)
-                except NoEquilibriumError:
-                    continue
-            self.row(t, T, x, seen[x], "slip")
+            if x in seen:  # only realizable folds are shown
+                self.row(t, T, x, seen[x], "slip")
         self.q = None
         if c.kind == "ejection":
             self.event("ejection", t, T, c.r_c, "no folded equilibrium left (T_ext >= T_max)")
