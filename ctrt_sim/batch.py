@@ -149,3 +149,100 @@ def _hookean_batch(rc, T, r_m, shape):
         out["valid"][i] = e.valid
     out["r_c"], out["T_ext"] = rc, T
     return {k: v.reshape(shape) for k, v in out.items()}
+
+
+def release_tension_batch(
+    r_c, mu_s, *, material="neo-hookean", r_m: float = 1.2, rtol: float = 1e-8
+):
+    """Release tensions for many ``(r_c, mu_s)`` at once (broadcast); see
+    :func:`ctrt_sim.release_tension`.
+
+    ``mu_c`` depends on region 2 alone (DESIGN.md 2), so the root ``mu_c(q) =
+    mu_s`` is found with region-2 integrations only, in ``u = ln(1/r_c - q)``
+    where ``mu_c`` is close to linear; one region-3 integration then gives
+    ``T_ext``. Returns a dict of arrays ``r_c, mu_s, T_release, mu_rest, holds``
+    (``holds`` False where the pocket cannot hold at rest: ``T_release = nan``),
+    plus ``r_h``, ``R_h`` at release.
+    """
+    mat = get_material(material)
+    r_m = _number("r_m", r_m, 1.0, None, lo_open=False)
+    rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
+    rc, mu = np.broadcast_arrays(np.asarray(r_c, dtype=float), np.asarray(mu_s, dtype=float))
+    shape = rc.shape
+    rc, mu = rc.ravel().copy(), mu.ravel().copy()
+    if not np.all((rc > 0) & (rc < 1)):
+        raise InputError("r_c: every value must be in (0, 1)")
+    if not np.all(np.isfinite(mu) & (mu >= 0)):
+        raise InputError("mu_s: every value must be finite and >= 0")
+    if mat.name == "hookean":
+        from .equilibrium import release_state
+        from .errors import NoEquilibriumError
+
+        out = {k: np.full(rc.shape, np.nan) for k in ("T_release", "mu_rest", "r_h", "R_h")}
+        for i, (x, m) in enumerate(zip(rc, mu, strict=True)):
+            out["mu_rest"][i] = _hk_mu_rest(x)
+            try:
+                s = release_state(x, m, material="hookean", r_m=r_m)
+            except NoEquilibriumError:
+                continue
+            out["T_release"][i], out["r_h"][i], out["R_h"][i] = s.T_ext, s.r_h, s.R_h
+        out.update(r_c=rc, mu_s=mu, holds=np.isfinite(out["T_release"]))
+        return {k: v.reshape(shape) for k, v in out.items()}
+    L = 1.0 / rc
+    W1_top = mat.derivs(L, L)[0]
+
+    def mu_of(u, idx):
+        q = L[idx] - np.exp(u)
+        _, N = _region2(mat, q, L[idx], rtol)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(N > 0, np.log(W1_top[idx] / N) / math.pi, np.inf)
+
+    allidx = np.arange(rc.size)
+    u_hi = np.log(L - 1.0)
+    mu_rest = mu_of(u_hi, allidx)
+    holds = mu_rest <= mu
+    # bracket: mu_c ~ -(u)/pi + c near the corner, so step u down until mu_c > mu_s
+    u_lo = u_hi - 5.0
+    f_lo = mu_of(u_lo, allidx) - mu
+    for _ in range(60):
+        need = holds & ~(f_lo > 0)
+        if not need.any():
+            break
+        u_lo[need] -= 5.0
+        f_lo[need] = mu_of(u_lo[need], np.flatnonzero(need)) - mu[need]
+    lo, hi = u_lo.copy(), u_hi.copy()  # f(lo) > 0 >= f(hi)
+    flo, fhi = f_lo, mu_rest - mu
+    u = u_hi.copy()
+    todo = holds & (fhi < 0)
+    side = np.zeros_like(rc)
+    for _ in range(80):
+        if not todo.any():
+            break
+        idx = np.flatnonzero(todo)
+        x = (lo[idx] * fhi[idx] - hi[idx] * flo[idx]) / (fhi[idx] - flo[idx])
+        fx = mu_of(x, idx) - mu[idx]
+        u[idx] = x
+        pos = fx > 0
+        lo[idx] = np.where(pos, x, lo[idx])
+        flo[idx] = np.where(pos, fx, np.where(side[idx] == 1, 0.5 * flo[idx], flo[idx]))
+        hi[idx] = np.where(~pos, x, hi[idx])
+        fhi[idx] = np.where(~pos, fx, np.where(side[idx] == -1, 0.5 * fhi[idx], fhi[idx]))
+        side[idx] = np.where(pos, -1, 1)
+        conv = (np.abs(fx) <= 1e-3 * rtol * mu[idx]) | (np.abs(hi[idx] - lo[idx]) <= 1e-3 * rtol)
+        todo[idx[conv | ~np.isfinite(fx)]] = False
+    q = np.where(holds, L - np.exp(u), np.nan)
+    T = np.full_like(rc, np.nan)
+    r_h = np.full_like(rc, np.nan)
+    if holds.any():
+        h = np.flatnonzero(holds)
+        tau, _ = _region2(mat, q[h], L[h], rtol)
+        r_h[h] = rc[h] * np.exp(tau)
+        T[h] = _region3(mat, q[h], np.log(r_m / r_h[h]), rtol)
+    out = dict(r_c=rc, mu_s=mu, T_release=T, mu_rest=mu_rest, holds=holds, r_h=r_h, R_h=q * r_h)
+    return {k: v.reshape(shape) for k, v in out.items()}
+
+
+def _hk_mu_rest(r_c):
+    from . import hookean as hk
+
+    return hk.mu_c(r_c, hk.rest_hole(r_c))

@@ -73,6 +73,13 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _lazy(module: str, args) -> int:
+    """Run ``ctrt_sim.<module>.main(args)``; imported only when asked for."""
+    import importlib
+
+    return importlib.import_module(f"ctrt_sim.{module}").main(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="ctrt-sim",
@@ -100,6 +107,23 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="check a scene file without running it")
     v.add_argument("scene")
     v.set_defaults(func=_cmd_validate)
+
+    f = sub.add_parser("figures", help="reproduce the paper's figures (and more) as PNG")
+    f.add_argument("--out", default="outputs/figures")
+    f.set_defaults(func=lambda a: _lazy("figures", a))
+
+    b = sub.add_parser("bench", help="work-precision study: what accuracy costs in time")
+    b.add_argument("--quick", action="store_true", help="a shorter run (under 2 minutes)")
+    b.add_argument("--out", default="outputs/bench")
+    b.set_defaults(func=lambda a: _lazy("bench", a))
+
+    w = sub.add_parser("sweep", help="parameter sweep over a base scene; the 'will it work?' map")
+    w.add_argument("sweep", help="sweep file (TOML)")
+    w.add_argument("--out", default=None, help="output folder (default outputs/<sweep name>)")
+    w.add_argument("--executor", choices=["local", "dask"], default="local")
+    w.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
+    w.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
+    w.set_defaults(func=lambda a: _lazy("sweep", a))
     return p
 
 
