@@ -20,7 +20,7 @@ from collections.abc import Callable, Sequence
 from .errors import SolverError
 
 _TABLE = None
-_STEPPERS: dict[int, Callable] = {}
+_STEPPERS: dict[tuple[int, bool], Callable] = {}
 
 
 def _table():
@@ -38,15 +38,17 @@ def _table():
     return _TABLE
 
 
-def _stepper(dim: int) -> Callable:
+def _stepper(dim: int, vector: bool = False) -> Callable:
     """One DOP853 step for a ``dim``-state system, unrolled into straight-line code.
 
     Generic loops over the 12-stage table cost ~4 x the right-hand side itself
     on these tiny systems; the unrolled step does the same arithmetic with the
-    zero coefficients dropped. Returns ``(y_new, f(t+h, y_new), err5, err3)``.
+    zero coefficients dropped. Returns ``(y_new, f(t+h, y_new), e5, e3)``, the squared
+    scaled norms of the two embedded error estimates.
     """
-    if dim in _STEPPERS:
-        return _STEPPERS[dim]
+    key = (dim, vector)
+    if key in _STEPPERS:
+        return _STEPPERS[key]
     n, A, B, C, E3, E5 = _table()
 
     def comb(coefs, i):
@@ -54,7 +56,7 @@ def _stepper(dim: int) -> Callable:
         return "(" + " + ".join(terms) + ")" if terms else "0.0"
 
     ks = lambda s: ", ".join(f"k{s}_{i}" for i in range(dim)) + ","  # noqa: E731
-    src = ["def step(f, t, y, k0, h):"]
+    src = ["def step(f, t, y, k0, h, rtol, atol):"]
     src.append(f"    {', '.join(f'y{i}' for i in range(dim))}, = y")
     src.append(f"    {ks(0)} = k0")
     for st in range(1, n):
@@ -62,12 +64,20 @@ def _stepper(dim: int) -> Callable:
         src.append(f"    {ks(st)} = f(t + {C[st]!r}*h, ({args},))")
     src.append(f"    yn = ({', '.join(f'y{i} + h*{comb(B, i)}' for i in range(dim))},)")
     src.append(f"    {ks(n)} = f(t + h, yn)")
-    src.append(f"    e5 = ({', '.join(comb(E5, i) for i in range(dim))},)")
-    src.append(f"    e3 = ({', '.join(comb(E3, i) for i in range(dim))},)")
+    # scaled squared error norms of the 5th- and 3rd-order estimates (scipy's DOP853 norm)
+    for i in range(dim):
+        mx = "maximum" if vector else "max"
+        src.append(f"    s{i} = atol + rtol * {mx}(abs(y{i}), abs(yn[{i}]))")
+    src.append("    e5 = " + " + ".join(f"({comb(E5, i)} / s{i}) ** 2" for i in range(dim)))
+    src.append("    e3 = " + " + ".join(f"({comb(E3, i)} / s{i}) ** 2" for i in range(dim)))
     src.append(f"    return yn, ({ks(n)[:-1]},), e5, e3")
     ns: dict = {}
+    if vector:
+        import numpy as np
+
+        ns["maximum"] = np.maximum
     exec(compile("\n".join(src), f"<dop853 step, {dim} states>", "exec"), ns)  # noqa: S102
-    _STEPPERS[dim] = ns["step"]
+    _STEPPERS[key] = ns["step"]
     return ns["step"]
 
 
@@ -108,8 +118,15 @@ def solve(
     sc0 = [atol + rtol * abs(v) for v in y]
     d0 = math.sqrt(sum((v / s) ** 2 for v, s in zip(y, sc0, strict=True)) / dim)
     d1 = math.sqrt(sum((v / s) ** 2 for v, s in zip(k0, sc0, strict=True)) / dim)
-    h = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
-    h = min(h, abs(span))
+    h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+    h0 = min(h0, abs(span))
+    k1 = f(t + direction * h0, tuple(v + direction * h0 * k for v, k in zip(y, k0, strict=True)))
+    nfev += 1
+    d2 = math.sqrt(sum(((a - b) / c) ** 2 for a, b, c in zip(k1, k0, sc0, strict=True)) / dim)
+    d2 /= h0
+    dm = max(d1, d2)
+    h1 = max(1e-6, h0 * 1e-3) if dm <= 1e-15 else (0.01 / dm) ** (1.0 / 8.0)
+    h = min(100.0 * h0, h1, abs(span))
     steps = 0
     ti = 0
     while ti < len(targets):
@@ -125,15 +142,9 @@ def solve(
             if steps > max_steps:
                 raise SolverError(f"integrator: more than {max_steps} steps near t = {t:.6g}")
             hs = h_try * direction
-            y_new, k_new, E5v, E3v = step(f, t, y, k0, hs)
+            y_new, k_new, e5, e3 = step(f, t, y, k0, hs, rtol, atol)
             t_new = tgt if hit else t + hs
             nfev += n_st
-            e5 = 0.0
-            e3 = 0.0
-            for i in range(dim):
-                sc = atol + rtol * max(abs(y[i]), abs(y_new[i]))
-                e5 += (E5v[i] / sc) ** 2
-                e3 += (E3v[i] / sc) ** 2
             if e5 == 0.0 and e3 == 0.0:
                 err = 0.0
             else:
@@ -169,7 +180,7 @@ def solve_batch(f, y0, rtol: float = 1e-9, atol: float = 1e-12, max_steps: int =
     import numpy as np
 
     dim = len(y0)
-    step = _stepper(dim)
+    bstep = _stepper(dim, vector=True)
     y = tuple(np.asarray(v, dtype=float) for v in y0)
     s, h = 0.0, 0.02
     with np.errstate(all="ignore"):
@@ -178,13 +189,7 @@ def solve_batch(f, y0, rtol: float = 1e-9, atol: float = 1e-12, max_steps: int =
             if s >= 1.0:
                 return y
             h = min(h, 1.0 - s)
-            y_new, k_new, e5v, e3v = step(f, s, y, k0, h)
-            e5 = 0.0
-            e3 = 0.0
-            for i in range(dim):
-                sc = atol + rtol * np.maximum(np.abs(y[i]), np.abs(y_new[i]))
-                e5 = e5 + (e5v[i] / sc) ** 2
-                e3 = e3 + (e3v[i] / sc) ** 2
+            y_new, k_new, e5, e3 = bstep(f, s, y, k0, h, rtol, atol)
             den = np.sqrt((e5 + 0.01 * e3) * dim)
             errs = np.where(den > 0, h * e5 / np.where(den > 0, den, 1.0), 0.0)
             errs = errs[np.isfinite(errs)]
