@@ -54,37 +54,16 @@ def _region3(mat, q, t_end, rtol):
     return W1 / (4.0 * b)
 
 
-def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, rtol: float = 1e-8):
-    """Solve many states at once; ``r_c`` and ``T_ext`` broadcast against each other.
-
-    Returns a dict of arrays: ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max``
-    and ``valid`` (False, with ``nan`` values, where ``T_ext >= T_max`` or no
-    fold exists). Hookean states use the closed form element by element.
-    """
-    mat = get_material(material)
-    r_m = _number("r_m", r_m, 1.0, None, lo_open=False)
-    rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
-    rc, T = np.broadcast_arrays(np.asarray(r_c, dtype=float), np.asarray(T_ext, dtype=float))
-    shape = rc.shape
-    rc, T = rc.ravel().copy(), T.ravel().copy()
-    if not np.all((rc > 0) & (rc < 1)):
-        raise InputError("r_c: every value must be in (0, 1)")
-    if not np.all(np.isfinite(T) & (T >= 0)):
-        raise InputError("T_ext: every value must be finite and >= 0")
-    if mat.name == "hookean":
-        return _hookean_batch(rc, T, r_m, shape)
-    L = 1.0 / rc
-    W1_top = mat.derivs(L, L)[0]
-    tmax = _region3(mat, L.copy(), np.log(r_m / rc), rtol)
-    ok = T < tmax
-    # Illinois iteration on f(q) = T_ext(q) - T over [1, L]: f(1) = -T, f(L) = tmax - T
+def _illinois_q(mat, rc, T, L, tmax, r_m, rtol):
+    """Vectorised Illinois iteration on ``f(q) = T_ext(q) - T`` over ``[1, L]``
+    (``f(1) = -T``, ``f(L) = T_max - T``); returns ``(q, tau_c, N_c)``."""
     lo, hi = np.ones_like(rc), L.copy()
     flo, fhi = -T, tmax - T
-    q = np.where(T == 0, 1.0, np.nan)
-    todo = ok & (T > 0)
+    q = np.full_like(rc, np.nan)
     tau_c = np.full_like(rc, np.nan)
     N_c = np.full_like(rc, np.nan)
     side = np.zeros_like(rc)
+    todo = np.ones(rc.shape, bool)
     for _ in range(60):
         if not todo.any():
             break
@@ -108,6 +87,46 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
         )
         conv |= ~np.isfinite(fx)
         todo[idx[conv]] = False
+    return q, tau_c, N_c
+
+
+def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, rtol: float = 1e-8):
+    """Solve many states at once; ``r_c`` and ``T_ext`` broadcast against each other.
+
+    Returns a dict of arrays: ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max``
+    and ``valid`` (False, with ``nan`` values, where ``T_ext >= T_max`` or no
+    fold exists). Hookean states use the closed form element by element.
+    """
+    mat = get_material(material)
+    r_m = _number("r_m", r_m, 1.0, None, lo_open=False)
+    rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
+    rc, T = np.broadcast_arrays(np.asarray(r_c, dtype=float), np.asarray(T_ext, dtype=float))
+    shape = rc.shape
+    rc, T = rc.ravel().copy(), T.ravel().copy()
+    if not np.all((rc > 0) & (rc < 1)):
+        raise InputError("r_c: every value must be in (0, 1)")
+    if not np.all(np.isfinite(T) & (T >= 0)):
+        raise InputError("T_ext: every value must be finite and >= 0")
+    if mat.name == "hookean":
+        return _hookean_batch(rc, T, r_m, shape)
+    L = 1.0 / rc
+    W1_top = mat.derivs(L, L)[0]
+    tmax = _region3(mat, L.copy(), np.log(r_m / rc), rtol)
+    ok = T < tmax
+    q = np.where(T == 0, 1.0, np.nan)
+    tau_c = np.full_like(rc, np.nan)
+    N_c = np.full_like(rc, np.nan)
+    # near T_max mu_c ~ -ln(1/r_c - q)/pi amplifies errors in q by ~T_max/(T_max - T):
+    # solve those elements with a tighter tolerance (buckets of powers of ten)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.clip(3.0 * (tmax - T) / tmax, 1e-4, 1.0)
+    bucket = np.floor(np.log10(np.where(np.isfinite(scale), scale, 1.0)))
+    run = ok & (T > 0)
+    for b in np.unique(bucket[run]):
+        sel = np.flatnonzero(run & (bucket == b))
+        q[sel], tau_c[sel], N_c[sel] = _illinois_q(
+            mat, rc[sel], T[sel], L[sel], tmax[sel], r_m, rtol * 10.0**b
+        )
     rest = ok & (T == 0)
     if rest.any():
         tau, N = _region2(mat, np.ones(rest.sum()), L[rest], rtol)

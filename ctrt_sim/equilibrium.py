@@ -255,17 +255,20 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
     """Hole stretch ``q = R_h/r_h`` with edge tension ``T_ext``: a root of
     ``T_ext(q)`` on ``[1, 1/r_c]`` (``T_ext(1) = 0``, ``T_ext(1/r_c) = T_max``).
 
-    Coarse-to-fine: the root is first bracketed with cheap integrations at
-    ``rtol = 1e-5``, then polished at full accuracy inside a narrow bracket.
+    Coarse-to-fine: the root is first found with cheap integrations at
+    ``rtol = 1e-5`` (Brent on the whole bracket), then polished by secant steps
+    at full accuracy.
     Returns ``(q, region-2 result at q)``.
     """
     L = 1.0 / r_c
-    irt = _int_rtol(rtol)
     tmax = _tmax_general(mat, r_c, r_m, rtol)
     if T_ext >= tmax:
         raise NoEquilibriumError(
             f"T_ext = {T_ext:.6g}: at or above T_max(r_c={r_c:g}) = {tmax:.6g}, no fold can hold"
         )
+    # Near T_max, mu_c ~ -ln(1/r_c - q)/pi amplifies an error in q by about
+    # T_max / (T_max - T_ext): integrate that much more tightly there.
+    irt = _int_rtol(rtol) * max(1e-4, min(1.0, 3.0 * (tmax - T_ext) / tmax))
     memo = {}
 
     def g(q, tol):
@@ -280,7 +283,7 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
 
     gap = (L - 1.0) * min(1.0, (tmax - T_ext) / tmax)
     xtol = max(1e-3 * irt * gap, 4e-16 * L)
-    coarse = max(irt, 1e-5)
+    coarse = max(_int_rtol(rtol), 1e-5)
     if q_guess is not None and 1.0 < q_guess < L:
         q0 = q_guess
     else:  # Brent on the whole bracket, whose ends are known without integrating
@@ -303,7 +306,8 @@ def _secant(g, x0, dx, xtol, lo, hi, maxiter=12):
         if f1 == f0:
             break
         x2 = x1 - f1 * (x1 - x0) / (f1 - f0)
-        x2 = min(max(x2, lo), hi)
+        if not lo < x2 < hi:  # stay strictly inside: the ends are the limits of a fold
+            x2 = 0.5 * (x1 + (hi if x2 >= hi else lo))
         x0, f0, x1 = x1, f1, x2
         if abs(x1 - x0) <= xtol:
             return x1
