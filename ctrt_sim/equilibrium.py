@@ -145,7 +145,7 @@ def _common(r_c, r_m, rtol, material):
 
 def _int_rtol(rtol):
     """Integrator tolerance that keeps the achieved error within ``rtol``."""
-    return rtol
+    return 0.3 * rtol
 
 
 # ----------------------------------------------------------------------------- hookean
@@ -286,22 +286,52 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
     coarse = max(_int_rtol(rtol), 1e-5)
     if q_guess is not None and 1.0 < q_guess < L:
         q0 = q_guess
-    else:  # Brent on the whole bracket, whose ends are known without integrating
-        q0 = _brent(lambda q: g(q, coarse), 1.0, L, 10 * coarse * gap, "equilibrium q (coarse)")
+    else:
+        q0 = _coarse_root(lambda q: g(q, coarse), T_ext, tmax, L, 10 * coarse * gap)
     if coarse > irt or q_guess is not None:
-        q0 = _secant(lambda q: g(q, irt), q0, 10 * coarse * gap, xtol, 1.0, L)
+        # stop at the noise floor of the integration (|T_ext error| ~ irt T_ext)
+        q0 = _secant(
+            lambda q: g(q, irt), q0, 10 * coarse * gap, xtol, 1.0, L, ftol=0.05 * irt * T_ext
+        )
     return q0, memo.get(q0)
 
 
-def _secant(g, x0, dx, xtol, lo, hi, maxiter=12):
+def _coarse_root(g, T_ext, tmax, L, qtol):
+    """Root of ``g(q) = T_ext(q) - T_ext`` on ``[1, L]`` in coordinates that make it
+    nearly straight: ``y = T_ext(q)/T_max`` is close to ``1 - (1 - x)^p`` with
+    ``x = (q - 1)/(L - 1)``, so ``ln(1 - y)`` is nearly linear in ``psi = ln(1 - x)``.
+    Secant in ``psi`` from the known end ``psi = 0`` (``q = 1``, ``T_ext = 0``)."""
+    yt = T_ext / tmax
+    lyt = math.log1p(-yt)
+
+    def q_of(psi):
+        return 1.0 - math.expm1(psi) * (L - 1.0)
+
+    def F(psi):
+        y = (g(q_of(psi)) + T_ext) / tmax
+        return math.log1p(-y) - lyt if y < 1.0 else -1e300
+
+    psi_lo = math.log(1e-15)
+    psi1 = max(0.5 * lyt, psi_lo)  # the p = 2 guess
+    psi = _secant(F, psi1, 0.0, qtol / (L - 1.0), psi_lo, 0.0, f0=(0.0, -lyt))
+    return q_of(psi)
+
+
+def _secant(g, x0, dx, xtol, lo, hi, maxiter=12, ftol=0.0, f0=None):
     """Secant iteration from ``x0, x0 + dx`` kept inside ``[lo, hi]``; a root of
-    increasing ``g`` with ``g(lo) <= 0 <= g(hi)``. Falls back to Brent's method."""
-    x1 = min(max(x0 + dx, lo), hi)
-    if x1 == x0:
-        x1 = max(x0 - dx, lo)
-    f0, f1 = g(x0), g(x1)
+    increasing ``g`` with ``g(lo) <= 0 <= g(hi)``. ``f0 = (x, g(x))`` supplies a
+    known first point instead of ``x0 + dx``. Stops when the step is below ``xtol``
+    or ``|g| <= ftol``; falls back to Brent's method."""
+    if f0 is not None:
+        x1, (x0, f0) = x0, f0
+    else:
+        x1 = min(max(x0 + dx, lo), hi)
+        if x1 == x0:
+            x1 = max(x0 - dx, lo)
+        f0 = g(x0)
+    f1 = g(x1)
     for _ in range(maxiter):
-        if f1 == 0.0:
+        if abs(f1) <= ftol:
             return x1
         if f1 == f0:
             break
