@@ -283,7 +283,8 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
 
     gap = (L - 1.0) * min(1.0, (tmax - T_ext) / tmax)
     xtol = max(1e-3 * irt * gap, 4e-16 * L)
-    coarse = max(_int_rtol(rtol), 1e-5)
+    # the coarse stage must resolve how far T_ext is from T_max
+    coarse = max(irt, min(1e-5, 1e-2 * (tmax - T_ext) / tmax))
     if q_guess is not None and 1.0 < q_guess < L:
         q0 = q_guess
     else:
@@ -293,6 +294,7 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
         q0 = _secant(
             lambda q: g(q, irt), q0, 10 * coarse * gap, xtol, 1.0, L, ftol=0.05 * irt * T_ext
         )
+    q0 = min(max(q0, math.nextafter(1.0, L)), math.nextafter(L, 1.0))  # a fold, however thin
     return q0, memo.get(q0)
 
 
@@ -313,11 +315,12 @@ def _coarse_root(g, T_ext, tmax, L, qtol):
 
     psi_lo = math.log(1e-15)
     psi1 = max(0.5 * lyt, psi_lo)  # the p = 2 guess
-    psi = _secant(F, psi1, 0.0, qtol / (L - 1.0), psi_lo, 0.0, f0=(0.0, -lyt))
+    # no Brent fallback here: the fine stage that follows has a guaranteed bracket
+    psi = _secant(F, psi1, 0.0, qtol / (L - 1.0), psi_lo, 0.0, f0=(0.0, -lyt), fallback=False)
     return q_of(psi)
 
 
-def _secant(g, x0, dx, xtol, lo, hi, maxiter=12, ftol=0.0, f0=None):
+def _secant(g, x0, dx, xtol, lo, hi, maxiter=12, ftol=0.0, f0=None, fallback=True):
     """Secant iteration from ``x0, x0 + dx`` kept inside ``[lo, hi]``; a root of
     increasing ``g`` with ``g(lo) <= 0 <= g(hi)``. ``f0 = (x, g(x))`` supplies a
     known first point instead of ``x0 + dx``. Stops when the step is below ``xtol``
@@ -325,9 +328,9 @@ def _secant(g, x0, dx, xtol, lo, hi, maxiter=12, ftol=0.0, f0=None):
     if f0 is not None:
         x1, (x0, f0) = x0, f0
     else:
-        x1 = min(max(x0 + dx, lo), hi)
+        x1 = x0 + dx if x0 + dx < hi else 0.5 * (x0 + hi)
         if x1 == x0:
-            x1 = max(x0 - dx, lo)
+            x1 = x0 - dx if x0 - dx > lo else 0.5 * (x0 + lo)
         f0 = g(x0)
     f1 = g(x1)
     for _ in range(maxiter):
@@ -342,6 +345,8 @@ def _secant(g, x0, dx, xtol, lo, hi, maxiter=12, ftol=0.0, f0=None):
         if abs(x1 - x0) <= xtol:
             return x1
         f1 = g(x1)
+    if not fallback:
+        return x1
     return _brent(g, lo, hi, xtol, "equilibrium q")
 
 
