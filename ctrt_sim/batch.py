@@ -111,8 +111,11 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
         return _hookean_batch(rc, T, r_m, shape)
     L = 1.0 / rc
     W1_top = mat.derivs(L, L)[0]
-    tmax = _region3(mat, L.copy(), np.log(r_m / rc), rtol)
-    ok = T < tmax
+    top_ok = np.isfinite(W1_top)  # the stretch on the coin is within the material's limit
+    tmax = np.full_like(rc, np.nan)
+    if top_ok.any():
+        tmax[top_ok] = _region3(mat, L[top_ok], np.log(r_m / rc[top_ok]), rtol)
+    ok = top_ok & (T < tmax)
     q = np.where(T == 0, 1.0, np.nan)
     tau_c = np.full_like(rc, np.nan)
     N_c = np.full_like(rc, np.nan)
@@ -216,13 +219,18 @@ def release_tension_batch(
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(N > 0, np.log(W1_top[idx] / N) / math.pi, np.inf)
 
-    allidx = np.arange(rc.size)
     u_hi = np.log(L - 1.0)
-    mu_rest = mu_of(u_hi, allidx)
+    mu_rest = np.full_like(rc, np.nan)
+    top_ok = np.flatnonzero(np.isfinite(W1_top))  # beyond a material's limit: no pocket
+    if top_ok.size:
+        mu_rest[top_ok] = mu_of(u_hi[top_ok], top_ok)
     holds = mu_rest <= mu
     # bracket: mu_c ~ -(u)/pi + c near the corner, so step u down until mu_c > mu_s
     u_lo = u_hi - 5.0
-    f_lo = mu_of(u_lo, allidx) - mu
+    f_lo = np.full_like(rc, np.nan)
+    h0 = np.flatnonzero(holds)
+    if h0.size:
+        f_lo[h0] = mu_of(u_lo[h0], h0) - mu[h0]
     for _ in range(60):
         need = holds & ~(f_lo > 0)
         if not need.any():

@@ -163,7 +163,7 @@ def _hookean_state(r_c, r_h, r_m, T_ext, rtol, mat) -> Equilibrium:
         )
     elif tb <= 0.0:
         reason = "radial tension under the coin edge is not tensile"
-    elif T_ext < 0.0:
+    elif T_ext < -1e-12 * tt:  # below rounding: a rest state is not "compressed"
         reason = f"T_ext = {T_ext:.6g} < 0: the rim would push the sheet inward (compression)"
     mu = math.log(tt / tb) / math.pi if tb > 0 else math.inf
     return Equilibrium(
@@ -204,7 +204,7 @@ def _general_state(mat, r_c, q, r_m, rtol, r_h=None, T_ext=None, pre=None) -> Eq
         reason = "the stretch on top of the coin is beyond the material's limit"
     elif not tb > 0.0:
         reason = "radial tension under the coin edge is not tensile"
-    elif T_ext < 0.0:
+    elif T_ext < -1e-12 * tt:  # below rounding: a rest state is not "compressed"
         reason = f"T_ext = {T_ext:.6g} < 0: the rim would push the sheet inward (compression)"
     mu = math.log(W1_top / N_c) / math.pi if reason is None or tb > 0 else math.inf
     return Equilibrium(
