@@ -208,7 +208,9 @@ def release_tension_batch(
             except NoEquilibriumError:
                 continue
             out["T_release"][i], out["r_h"][i], out["R_h"][i] = s.T_ext, s.r_h, s.R_h
-        out.update(r_c=rc, mu_s=mu, holds=np.isfinite(out["T_release"]))
+        # holds: the pocket holds at rest; T_release is nan where, although it holds,
+        # the Hookean release state is not realizable (r_c < 1/3 near T_max)
+        out.update(r_c=rc, mu_s=mu, holds=out["mu_rest"] <= mu)
         return {k: v.reshape(shape) for k, v in out.items()}
     L = 1.0 / rc
     W1_top = mat.derivs(L, L)[0]
