@@ -54,6 +54,21 @@ def _region3(mat, q, t_end, rtol):
     return W1 / (4.0 * b)
 
 
+def _inputs(material, r_m, rtol, r_c, x, name):
+    """Check and flatten batch arguments: ``r_c`` in (0, 1), ``x`` finite and >= 0."""
+    mat = get_material(material)
+    r_m = _number("r_m", r_m, 1.0, None, lo_open=False)
+    rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
+    rc, xs = np.broadcast_arrays(np.asarray(r_c, dtype=float), np.asarray(x, dtype=float))
+    shape = rc.shape
+    rc, xs = rc.ravel().copy(), xs.ravel().copy()
+    if not np.all((rc > 0) & (rc < 1)):
+        raise InputError("r_c: every value must be in (0, 1)")
+    if not np.all(np.isfinite(xs) & (xs >= 0)):
+        raise InputError(f"{name}: every value must be finite and >= 0")
+    return mat, r_m, rtol, rc, xs, shape
+
+
 def _illinois_q(mat, rc, T, L, tmax, r_m, rtol):
     """Vectorised Illinois iteration on ``f(q) = T_ext(q) - T`` over ``[1, L]``
     (``f(1) = -T``, ``f(L) = T_max - T``); returns ``(q, tau_c, N_c)``."""
@@ -97,16 +112,7 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
     and ``valid`` (False, with ``nan`` values, where ``T_ext >= T_max`` or no
     fold exists). Hookean states use the closed form element by element.
     """
-    mat = get_material(material)
-    r_m = _number("r_m", r_m, 1.0, None, lo_open=False)
-    rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
-    rc, T = np.broadcast_arrays(np.asarray(r_c, dtype=float), np.asarray(T_ext, dtype=float))
-    shape = rc.shape
-    rc, T = rc.ravel().copy(), T.ravel().copy()
-    if not np.all((rc > 0) & (rc < 1)):
-        raise InputError("r_c: every value must be in (0, 1)")
-    if not np.all(np.isfinite(T) & (T >= 0)):
-        raise InputError("T_ext: every value must be finite and >= 0")
+    mat, r_m, rtol, rc, T, shape = _inputs(material, r_m, rtol, r_c, T_ext, "T_ext")
     if mat.name == "hookean":
         return _hookean_batch(rc, T, r_m, shape)
     L = 1.0 / rc
@@ -186,16 +192,7 @@ def release_tension_batch(
     (``holds`` False where the pocket cannot hold at rest: ``T_release = nan``),
     plus ``r_h``, ``R_h`` at release.
     """
-    mat = get_material(material)
-    r_m = _number("r_m", r_m, 1.0, None, lo_open=False)
-    rtol = _number("rtol", rtol, RTOL_RANGE[0], RTOL_RANGE[1], False, False)
-    rc, mu = np.broadcast_arrays(np.asarray(r_c, dtype=float), np.asarray(mu_s, dtype=float))
-    shape = rc.shape
-    rc, mu = rc.ravel().copy(), mu.ravel().copy()
-    if not np.all((rc > 0) & (rc < 1)):
-        raise InputError("r_c: every value must be in (0, 1)")
-    if not np.all(np.isfinite(mu) & (mu >= 0)):
-        raise InputError("mu_s: every value must be finite and >= 0")
+    mat, r_m, rtol, rc, mu, shape = _inputs(material, r_m, rtol, r_c, mu_s, "mu_s")
     if mat.name == "hookean":
         from .equilibrium import release_state
         from .errors import NoEquilibriumError

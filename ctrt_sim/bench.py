@@ -376,7 +376,13 @@ def _write_csv(path: Path, rows: list[dict], info: dict) -> None:
     os.replace(tmp, path)
 
 
-def _plot_wp(path: Path, rows: list[dict], title: str, info: dict) -> None:
+def _plot_wp(
+    path: Path,
+    rows: list[dict],
+    title: str,
+    info: dict,
+    xlabel: str = "achieved relative error (max over r_h, R_h, mu_c)",
+) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -413,7 +419,7 @@ def _plot_wp(path: Path, rows: list[dict], title: str, info: dict) -> None:
                     textcoords="offset points",
                 )
         ax.set(
-            xlabel="achieved relative error (max over r_h, R_h, mu_c)",
+            xlabel=xlabel,
             ylabel="median wall time per solve (s)",
             title=stt,
         )
@@ -437,38 +443,48 @@ def _plot_stepping(path: Path, rows: list[dict]) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.8))
+    styles = {
+        ("quasi-static", "release_err_s"): ("o", "-", 9, "none"),
+        ("quasi-static", "ejection_err_s"): ("s", "--", 6, "none"),
+        ("rate-dependent (IDA)", "release_err_s"): ("^", "-", 5, None),
+        ("rate-dependent (IDA)", "ejection_err_s"): ("v", "--", 5, None),
+    }
     for model in dict.fromkeys(r["model"] for r in rows):
-        sub = [r for r in rows if r["model"] == model and r["rtol"] == 1e-8]
-        sub = sorted({r["dt"]: r for r in sub}.values(), key=lambda r: r["dt"])
-        for key, ls in (("release_err_s", "-"), ("ejection_err_s", "--")):
-            a.loglog(
-                [r["dt"] for r in sub],
-                [max(r[key], 1e-16) for r in sub],
-                "o" + ls,
-                label=f"{model}: {key.split('_')[0]} time",
-            )
-        sub = [r for r in rows if r["model"] == model and r["dt"] == 0.02]
-        for key, ls in (("release_err_s", "-"), ("ejection_err_s", "--")):
-            b.loglog(
-                [r["rtol"] for r in sub],
-                [max(r[key], 1e-16) for r in sub],
-                "o" + ls,
-                label=f"{model}: {key.split('_')[0]} time",
-            )
+        by_dt = {r["dt"]: r for r in rows if r["model"] == model and r["rtol"] == 1e-8}
+        by_rt = {r["rtol"]: r for r in rows if r["model"] == model and r["dt"] == 0.02}
+        for key in ("release_err_s", "ejection_err_s"):
+            mk, ls, ms, fc = styles[(model, key)]
+            lab = f"{model}: {key.split('_')[0]} time"
+            for ax, series in ((a, by_dt), (b, by_rt)):
+                xs = sorted(series)
+                ax.loglog(
+                    xs,
+                    [max(series[x][key], 1e-16) for x in xs],
+                    marker=mk,
+                    ls=ls,
+                    ms=ms,
+                    mfc=fc,
+                    label=lab,
+                )
     a.set(
         xlabel="output step push.dt (s)",
         ylabel="|error| in event time (s)",
-        title="event times vs output step (rtol = 1e-8)",
+        title="event times vs output step (solver.rtol = 1e-8)",
     )
     b.set(
         xlabel="solver.rtol",
         ylabel="|error| in event time (s)",
-        title="event times vs tolerance (dt = 0.02 s)",
+        title="event times vs tolerance (push.dt = 0.02 s)",
     )
     for ax in (a, b):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
+    fig.suptitle(
+        "classic push (r_c = 0.4, mu_s 0.6 / mu_k 0.45); reference: rtol = 1e-11. "
+        "Quasi-static: ejection at the release instant, so both errors coincide",
+        fontsize=9,
+    )
     fig.tight_layout()
     tmp = path.with_name("." + path.stem + ".part.png")
     fig.savefig(tmp, dpi=100)
@@ -492,7 +508,13 @@ def run(out: Path, quick: bool = False, log=print) -> list[Path]:
     log(f"  done in {time.perf_counter() - t0:.0f} s; study 2/4: integrators ...")
     it = study_integrators(quick, repeats)
     _write_csv(out / "integrators.csv", it, info)
-    _plot_wp(out / "integrators.png", it, "region-2 ODE: integrators", info)
+    _plot_wp(
+        out / "integrators.png",
+        it,
+        "region-2 ODE: integrators",
+        info,
+        xlabel="achieved relative error of the end state (l1, ln(r_h/r), W_1)",
+    )
     written += [out / "integrators.csv", out / "integrators.png"]
     log(f"  done in {time.perf_counter() - t0:.0f} s; study 3/4: time stepping ...")
     st = study_stepping(quick)

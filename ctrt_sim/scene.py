@@ -192,23 +192,26 @@ def _check_steps(steps, errs):
     return steps if ok else None
 
 
-def _read(path: Path) -> dict:
+def read_toml(path: Path, what: str = "scene") -> dict:
+    """Read a TOML file as data; any problem is a one-line :class:`SceneError`."""
+    path = Path(path)
     if not path.exists():
         raise SceneError(f"{path}: no such file")
     if path.is_dir():
-        raise SceneError(f"{path}: is a folder, not a scene file")
+        raise SceneError(f"{path}: is a folder, not a {what} file")
     try:
         data = path.read_bytes()
     except OSError as e:
         raise SceneError(f"{path}: cannot be read ({e.strerror or e})") from None
     if not data.strip():
-        raise SceneError(f"{path}: the file is empty; a scene needs [sheet], [friction] and [push]")
+        hint = "; a scene needs [sheet], [friction] and [push]" if what == "scene" else ""
+        raise SceneError(f"{path}: the file is empty{hint}")
     if b"\x00" in data:
-        raise SceneError(f"{path}: is a binary file, not a TOML scene")
+        raise SceneError(f"{path}: is a binary file, not a TOML {what} file")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
-        raise SceneError(f"{path}: is not UTF-8 text, not a TOML scene") from None
+        raise SceneError(f"{path}: is not UTF-8 text, not a TOML {what} file") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -218,7 +221,7 @@ def _read(path: Path) -> dict:
 def load_scene(path) -> Scene:
     """Read and validate a scene file; raises :class:`SceneError` (one line) on any problem."""
     path = Path(path)
-    return scene_from_dict(_read(path), source=str(path))
+    return scene_from_dict(read_toml(path), source=str(path))
 
 
 def scene_from_dict(raw: dict, source: str = "<scene>") -> Scene:

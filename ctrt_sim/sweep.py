@@ -62,12 +62,12 @@ import os
 import re
 import sys
 import time
-import tomllib
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import CtrtError, SceneError
+from .scene import read_toml
 
 SWEEP_CSV = "sweep.csv"
 SWEEP_PNG = "sweep.png"
@@ -170,25 +170,6 @@ def _suggest(key, allowed) -> str:
 
 
 # ----------------------------------------------------------------------------- the file
-
-
-def _read_toml(path: Path, what: str) -> dict:
-    if not path.exists():
-        raise SceneError(f"{path}: no such file")
-    if path.is_dir():
-        raise SceneError(f"{path}: is a folder, not a {what} file")
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise SceneError(f"{path}: cannot be read ({e.strerror or e})") from None
-    if b"\x00" in data:
-        raise SceneError(f"{path}: is a binary file, not a TOML {what} file")
-    try:
-        return tomllib.loads(data.decode("utf-8"))
-    except UnicodeDecodeError:
-        raise SceneError(f"{path}: is not UTF-8 text, not a TOML {what} file") from None
-    except tomllib.TOMLDecodeError as e:
-        raise SceneError(f"{path}: not valid TOML: {e}") from None
 
 
 def range_values(where: str, spec: dict, errs: list):
@@ -353,7 +334,7 @@ def load_sweep(path) -> Sweep:
     from .scene import _SCHEMA, _check_value, scene_from_dict
 
     path = Path(path)
-    raw = _read_toml(path, "sweep")
+    raw = read_toml(path, "sweep")
     errs: list[str] = []
 
     def fail():
@@ -413,7 +394,7 @@ def load_sweep(path) -> Sweep:
         if not base_path.is_absolute():
             base_path = path.parent / base_path
         try:
-            base = _read_toml(base_path, "scene")
+            base = read_toml(base_path, "scene")
             scene_from_dict(_without_output(base), source=str(base_path))
         except SceneError as e:
             errs.append(f"sweep.base = {sw['base']!r}: the base scene is not valid: {e}")
