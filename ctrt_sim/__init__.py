@@ -14,22 +14,30 @@ from .equilibrium import (
 )
 from .errors import CtrtError, InputError, NoEquilibriumError, SceneError, SolverError
 from .materials import MATERIALS, get_material
+from .scene import Scene, load_scene, scene_from_dict
+from .simulate import Event, Result, simulate
 
 __all__ = [
     "CtrtError",
     "Equilibrium",
+    "Event",
     "InputError",
     "MATERIALS",
     "NoEquilibriumError",
     "Profile",
+    "Result",
+    "Scene",
     "SceneError",
     "SolverError",
     "T_max",
     "equilibrium",
     "equilibrium_at_hole",
     "get_material",
+    "load_scene",
     "release_state",
     "release_tension",
+    "scene_from_dict",
+    "simulate",
 ]
 
 __version__ = "0.1.0"
