@@ -70,10 +70,19 @@ def _inputs(material, r_m, rtol, r_c, x, name):
 
 
 def _illinois_q(mat, rc, T, L, tmax, r_m, rtol):
-    """Vectorised Illinois iteration on ``f(q) = T_ext(q) - T`` over ``[1, L]``
-    (``f(1) = -T``, ``f(L) = T_max - T``); returns ``(q, tau_c, N_c)``."""
-    lo, hi = np.ones_like(rc), L.copy()
-    flo, fhi = -T, tmax - T
+    """Vectorised Illinois iteration for ``T_ext(q) = T`` on ``[1, L]``; returns
+    ``(q, tau_c, N_c)``.
+
+    As in the scalar solver, the root is sought in coordinates that make the
+    function nearly straight: ``y = T_ext/T_max ~ 1 - (1 - x)^p`` with
+    ``x = (q - 1)/(L - 1)``, so ``F = ln(1 - y) - ln(1 - T/T_max)`` is close to
+    linear in ``z = ln(1 - x)``. ``F(0) = -ln(1 - T/T_max) > 0`` is exact; the far
+    end ``z = ln(1e-15)`` (a fold 1e-15 from vanishing) starts from the p = 2 model.
+    """
+    lyt = np.log1p(-T / tmax)
+    z_lo = math.log(1e-15)
+    lo, hi = np.full_like(rc, z_lo), np.zeros_like(rc)
+    flo, fhi = 2.0 * z_lo - lyt, -lyt
     q = np.full_like(rc, np.nan)
     tau_c = np.full_like(rc, np.nan)
     N_c = np.full_like(rc, np.nan)
@@ -83,24 +92,24 @@ def _illinois_q(mat, rc, T, L, tmax, r_m, rtol):
         if not todo.any():
             break
         idx = np.flatnonzero(todo)
-        x = (lo[idx] * fhi[idx] - hi[idx] * flo[idx]) / (fhi[idx] - flo[idx])
+        z = (lo[idx] * fhi[idx] - hi[idx] * flo[idx]) / (fhi[idx] - flo[idx])
+        x = 1.0 - np.expm1(z) * (L[idx] - 1.0)
         tau, N = _region2(mat, x, L[idx], rtol)
         r_h = rc[idx] * np.exp(tau)
         Tx = _region3(mat, x, np.log(r_m / r_h), rtol)
-        fx = Tx - T[idx]
+        y = np.minimum(Tx / tmax[idx], 1.0 - 1e-16)
+        fz = np.log1p(-y) - lyt[idx]
         q[idx], tau_c[idx], N_c[idx] = x, tau, N
-        pos = fx > 0
+        pos = fz > 0
         # Illinois: halve the stale end's value when the same side moves twice
-        hi[idx] = np.where(pos, x, hi[idx])
-        fhi[idx] = np.where(pos, fx, np.where(side[idx] == -1, 0.5 * fhi[idx], fhi[idx]))
-        lo[idx] = np.where(~pos, x, lo[idx])
-        flo[idx] = np.where(~pos, fx, np.where(side[idx] == 1, 0.5 * flo[idx], flo[idx]))
+        hi[idx] = np.where(pos, z, hi[idx])
+        fhi[idx] = np.where(pos, fz, np.where(side[idx] == -1, 0.5 * fhi[idx], fhi[idx]))
+        lo[idx] = np.where(~pos, z, lo[idx])
+        flo[idx] = np.where(~pos, fz, np.where(side[idx] == 1, 0.5 * flo[idx], flo[idx]))
         side[idx] = np.where(pos, 1, -1)
-        width = hi[idx] - lo[idx]
-        conv = (np.abs(fx) <= 1e-3 * rtol * np.maximum(T[idx], 1e-300)) | (
-            width <= 1e-3 * rtol * (L[idx] - 1.0)
-        )
-        conv |= ~np.isfinite(fx)
+        conv = np.abs(Tx - T[idx]) <= 1e-3 * rtol * np.maximum(T[idx], 1e-300)
+        conv |= np.abs(hi[idx] - lo[idx]) <= 1e-3 * rtol * np.abs(z)
+        conv |= ~np.isfinite(fz)
         todo[idx[conv]] = False
     return q, tau_c, N_c
 
