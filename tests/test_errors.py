@@ -67,7 +67,9 @@ def test_error_hierarchy():
 
 
 def test_mid_run_failure_stops_with_a_message_and_keeps_the_series(monkeypatch, tmp_path):
-    import ctrt_sim.simulate as simmod
+    import importlib
+
+    simmod = importlib.import_module("ctrt_sim.simulate")  # the module, not cs.simulate
 
     real = simmod.equilibrium
     calls = {"n": 0}
