@@ -339,7 +339,7 @@ def study_scenes(repeats: int) -> list[dict]:
     raw.pop("units", None)
     rows = []
     for model, params, mu in (
-        ("hookean", {}, (0.9, 0.7)),
+        ("hookean", {}, (0.6, 0.45)),
         ("neo-hookean", {}, (0.6, 0.45)),
         ("mooney-rivlin", {"C01_over_C10": 0.1}, (0.6, 0.45)),
         ("gent", {"J_m": 30.0}, (0.6, 0.45)),

@@ -25,6 +25,8 @@ def _cmd_solve(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
         path = plot_profile(e, out / "profile.png")
         print(f"R(r) plot written to {path}")
+    else:
+        print("(add --out DIR to save the R(r), tension and thickness plot)")
     return 0
 
 
@@ -119,7 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     w = sub.add_parser("sweep", help="parameter sweep over a base scene; the 'will it work?' map")
     w.add_argument("sweep", help="sweep file (TOML)")
-    w.add_argument("--out", default=None, help="output folder (default outputs/<sweep name>)")
+    w.add_argument("--out", default=None, help="output folder (default outputs/<sweep file name>)")
     w.add_argument("--executor", choices=["local", "dask"], default="local")
     w.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
     w.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
@@ -134,6 +136,10 @@ def main(argv: list[str] | None = None) -> int:
         return args.func(args)
     except CtrtError as e:
         print(f"ctrt-sim: error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # an output folder that cannot be written, a full disk, ...
+        where = f" {e.filename}" if getattr(e, "filename", None) else ""
+        print(f"ctrt-sim: error: cannot write{where}: {e.strerror or e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("ctrt-sim: interrupted", file=sys.stderr)

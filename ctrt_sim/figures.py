@@ -561,7 +561,12 @@ def _rh_curve(ax, c, color, label, lw=1.6, ls="-", z=2.0):
 
 
 def _rh_axes(ax):
-    ax.set(xlim=(0, 1), ylim=(0, 1.05), xlabel=r"$r_c$  ($r_c/R_c$)", ylabel=r"$R_h/R_c$")
+    ax.set(
+        xlim=(0, 1),
+        ylim=(0, 1.05),
+        xlabel=r"$r_c$ (material radius on the coin edge, in $R_c$)",
+        ylabel=r"$R_h/R_c$",
+    )
     ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
     ax.grid(alpha=0.3)
 
@@ -808,7 +813,10 @@ def build_fig15(d):
     ax2.axhline(0, color="0.5", lw=0.8)
     ax2.axhline(-20, color="0.5", lw=0.8, ls=":", label=r"$-20\,\%$ (paper: $< 20\,\%$)")
     ax2.legend(fontsize=7.5, loc="lower right")
-    ax2.set(xlabel=r"$r_c$  ($r_c/R_c$)", ylabel="(neo-H. - H.)/H.\n" + r"of $R_h$ (%)")
+    ax2.set(
+        xlabel=r"$r_c$ (material radius on the coin edge, in $R_c$)",
+        ylabel="(neo-H. - H.)/H.\n" + r"of $R_h$ (%)",
+    )
     ax2.grid(alpha=0.3)
     rd = np.abs(d["rel_diff"])
     big = d["r_c"][rd > 0.2]
@@ -928,7 +936,11 @@ def build_materials_release(d):
                 label=MODEL_LABEL[key],
             )
         ax.plot([], [], ":", color="0.3", label=r"$T_{max}$: fold vanishes (ejection)")
-        ax.set(xlim=(0, 1), ylim=(0, 0.45), xlabel=r"$r_c$  ($r_c/R_c$)")
+        ax.set(
+            xlim=(0, 1),
+            ylim=(0, 0.45),
+            xlabel=r"$r_c$ (material radius on the coin edge, in $R_c$)",
+        )
         ax.set_title(rf"({'ab'[k]}) release at $\mu_c = \mu_s = {mu:g}$", fontsize=11)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper right")

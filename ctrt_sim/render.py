@@ -165,7 +165,9 @@ def render_animation(res, path, fps: int = 20, progress: bool = False, dpi: int 
     tline = axT.axvline(0, color="k", lw=0.8)
 
     mu_all = np.array([np.nan if r["mu_c"] is None else r["mu_c"] for r in rows])
-    mu_top = max(1.5, 2.0 * sc.mu_s)
+    mu_fin = mu_all[np.isfinite(mu_all)]
+    # show the cascade's rise (mu_c grows without bound as the fold vanishes): cap at 6
+    mu_top = max(1.5, 2.0 * sc.mu_s, min(1.05 * float(mu_fin.max()) if mu_fin.size else 0, 6.0))
     stick = np.array([r["phase"] == "stick" for r in rows])
     axm.plot(t_all[stick], mu_all[stick], ".", ms=2, color="tab:green", label=r"$\mu_c$ (stick)")
     axm.plot(
@@ -239,6 +241,9 @@ def render_animation(res, path, fps: int = 20, progress: bool = False, dpi: int 
         lc.set_segments([])
         relaxed.set_data([-Rm, Rm], [0.0, 0.0])
         cup(Rm)
+        state_txt.set_position((0.5, 0.9))  # under the banner, above the relaxed sheet
+        state_txt.set_va("top")
+        state_txt.set_fontsize(7)
         for j in range(N_DROP):
             u = (j + 1) / N_DROP
             zc = -tc / 2 - 0.12 + (Z_BOT + tc / 2 + 0.12) * u * u

@@ -204,3 +204,13 @@ def test_fuzz_garbage_files(tmp_path, blob, capsys):
     code = main(["validate", str(p)])
     cap = capsys.readouterr()
     assert code == 2 and cap.err.count("\n") == 1
+
+
+def test_unwritable_output_folder_is_one_line_exit_2(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code, _, se = run_cli(
+        ["run", str(SCENARIOS / "below_release.toml"), "--out", str(blocker / "out")], capsys
+    )
+    assert code == 2 and se.count("\n") == 1 and "cannot write" in se
+    assert "Traceback" not in se

@@ -183,6 +183,6 @@ def test_hookean_scene_runs(scenarios):
     res = simulate(load_scene(scenarios / "hookean_quarter.toml"))
     assert kinds(res) == ["slip_start", "ejection"]
     assert res.first("slip_start").T_ext == pytest.approx(
-        cs.release_tension(0.4, 0.9, material="hookean"), abs=1e-12
+        cs.release_tension(0.4, 0.6, material="hookean"), abs=1e-12
     )
     assert all(math.isfinite(r["mu_c"]) for r in res.rows if r["phase"] != "ejected")
