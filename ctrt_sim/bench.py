@@ -1,6 +1,6 @@
 """What accuracy costs in time: the work-precision study behind ``ctrt-sim bench``.
 
-Four studies, each written as a CSV table and a log-log plot under the output folder:
+Five studies, each written as a CSV table and a log-log plot under the output folder:
 
 1. ``equilibrium``: one neo-Hookean equilibrium at several states (one near
    ``T_max``): ctrt-sim's phase-plane shooting (cold and warm-started), its
@@ -14,6 +14,7 @@ Four studies, each written as a CSV table and a log-log plot under the output fo
 3. ``stepping``: error in the release and ejection times against ``push.dt``
    and the solver tolerance, quasi-static and rate-dependent (IDA).
 4. ``scenes``: the classic scene end to end for every material.
+5. ``sweep_scaling``: a small sweep of full pushes on one worker and on two.
 
 Errors are relative, against a reference computed once at ``rtol = 1e-12``
 (itself checked against an independent energy minimisation in the tests, to
@@ -500,12 +501,12 @@ def run(out: Path, quick: bool = False, log=print) -> list[Path]:
     info = machine_info(repeats)
     written = []
     t0 = time.perf_counter()
-    log("study 1/4: single equilibrium, all methods ...")
+    log("study 1/5: single equilibrium, all methods ...")
     eq = study_equilibrium(quick, repeats)
     _write_csv(out / "equilibrium.csv", eq, info)
     _plot_wp(out / "equilibrium.png", eq, "neo-Hookean equilibrium: work vs precision", info)
     written += [out / "equilibrium.csv", out / "equilibrium.png"]
-    log(f"  done in {time.perf_counter() - t0:.0f} s; study 2/4: integrators ...")
+    log(f"  done in {time.perf_counter() - t0:.0f} s; study 2/5: integrators ...")
     it = study_integrators(quick, repeats)
     _write_csv(out / "integrators.csv", it, info)
     _plot_wp(
@@ -516,15 +517,24 @@ def run(out: Path, quick: bool = False, log=print) -> list[Path]:
         xlabel="achieved relative error of the end state (l1, ln(r_h/r), W_1)",
     )
     written += [out / "integrators.csv", out / "integrators.png"]
-    log(f"  done in {time.perf_counter() - t0:.0f} s; study 3/4: time stepping ...")
+    log(f"  done in {time.perf_counter() - t0:.0f} s; study 3/5: time stepping ...")
     st = study_stepping(quick)
     _write_csv(out / "stepping.csv", st, info)
     _plot_stepping(out / "stepping.png", st)
     written += [out / "stepping.csv", out / "stepping.png"]
-    log(f"  done in {time.perf_counter() - t0:.0f} s; study 4/4: scenes per material ...")
+    log(f"  done in {time.perf_counter() - t0:.0f} s; study 4/5: scenes per material ...")
     sc = study_scenes(3 if quick else 5)
     _write_csv(out / "scenes.csv", sc, info)
     written.append(out / "scenes.csv")
+    log(
+        f"  done in {time.perf_counter() - t0:.0f} s; study 5/5: sweep scaling, 1 and 2 workers ..."
+    )
+    from .sweep import scaling_benchmark
+
+    sb = scaling_benchmark(workers=(1, 2), n_points=8 if quick else 12)
+    rows = [dict(study="sweep scaling", n_points=sb["n_points"], **r) for r in sb["runs"]]
+    _write_csv(out / "sweep_scaling.csv", rows, info)
+    written.append(out / "sweep_scaling.csv")
     log(f"  done in {time.perf_counter() - t0:.0f} s")
     return written
 

@@ -32,3 +32,5 @@ def test_quick_bench_writes_tables_and_plots(tmp_path, capsys):
     assert qs and all(float(r["release_err_s"]) < 1e-8 for r in qs)  # dt-independent
     sc = _read(tmp_path / "scenes.csv")
     assert {r["material"] for r in sc} == {"hookean", "neo-hookean", "mooney-rivlin", "gent"}
+    sw = _read(tmp_path / "sweep_scaling.csv")
+    assert [int(r["workers"]) for r in sw] == [1, 2] and all(float(r["wall_s"]) > 0 for r in sw)
