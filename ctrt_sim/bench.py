@@ -377,6 +377,17 @@ def _write_csv(path: Path, rows: list[dict], info: dict) -> None:
     os.replace(tmp, path)
 
 
+def _save(fig, path: Path) -> None:
+    """Lay out, write under a temporary name, move into place, and free the figure."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    tmp = path.with_name("." + path.stem + ".part.png")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
 def _plot_wp(
     path: Path,
     rows: list[dict],
@@ -431,11 +442,7 @@ def _plot_wp(
         f"python {info['python']}, {info['repeats']} repeats)",
         fontsize=10,
     )
-    fig.tight_layout()
-    tmp = path.with_name("." + path.stem + ".part.png")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    _save(fig, path)
 
 
 def _plot_stepping(path: Path, rows: list[dict]) -> None:
@@ -486,11 +493,7 @@ def _plot_stepping(path: Path, rows: list[dict]) -> None:
         "Quasi-static: ejection at the release instant, so both errors coincide",
         fontsize=9,
     )
-    fig.tight_layout()
-    tmp = path.with_name("." + path.stem + ".part.png")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    _save(fig, path)
 
 
 def run(out: Path, quick: bool = False, log=print) -> list[Path]:
