@@ -350,19 +350,6 @@ def _secant(g, x0, dx, xtol, lo, hi, maxiter=12, ftol=0.0, f0=None, fallback=Tru
     return _brent(g, lo, hi, xtol, "equilibrium q")
 
 
-def _widen(g, x0, lo, hi, d):
-    """A bracket ``[a, b]`` around ``x0`` inside ``[lo, hi]`` with ``g(a) <= 0 <= g(b)``
-    (``g`` increasing), growing the half-width ``d`` by 10 until it holds."""
-    while True:
-        a, b = max(lo, x0 - d), min(hi, x0 + d)
-        if (a == lo or g(a) <= 0.0) and (b == hi or g(b) >= 0.0):
-            return a, b
-        d *= 10.0
-
-
-# ----------------------------------------------------------------------------- public API
-
-
 def state_from_q(
     r_c: float, q: float, *, material="neo-hookean", r_m: float = 1.2, rtol: float = 1e-8
 ) -> Equilibrium:
