@@ -261,7 +261,10 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
     Returns ``(q, region-2 result at q)``.
     """
     L = 1.0 / r_c
-    tmax = _tmax_general(mat, r_c, r_m, rtol)
+    # T_max to 1e-6 is enough unless T_ext is close to it
+    tmax = _tmax_general(mat, r_c, r_m, max(rtol, 1e-6 / _int_rtol(1.0)))
+    if T_ext > tmax * (1.0 - 1e-3):
+        tmax = _tmax_general(mat, r_c, r_m, rtol)
     if T_ext >= tmax:
         raise NoEquilibriumError(
             f"T_ext = {T_ext:.6g}: at or above T_max(r_c={r_c:g}) = {tmax:.6g}, no fold can hold"
@@ -270,6 +273,7 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
     # T_max / (T_max - T_ext): integrate that much more tightly there.
     irt = _int_rtol(rtol) * max(1e-4, min(1.0, 3.0 * (tmax - T_ext) / tmax))
     memo = {}
+    coarse_pts = []
 
     def g(q, tol):
         if q == 1.0:
@@ -279,6 +283,8 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
         T, r_h, N_c = sh.T_ext_of(mat, q, r_c, r_m, tol)
         if tol == irt:
             memo[q] = (r_h, N_c)
+        else:
+            coarse_pts.append((q, T - T_ext))
         return T - T_ext
 
     gap = (L - 1.0) * min(1.0, (tmax - T_ext) / tmax)
@@ -288,12 +294,21 @@ def _solve_q(mat, r_c, T_ext, r_m, rtol, q_guess=None):
     if q_guess is not None and 1.0 < q_guess < L:
         q0 = q_guess
     else:
-        q0 = _coarse_root(lambda q: g(q, coarse), T_ext, tmax, L, 10 * coarse * gap)
+        q0 = _coarse_root(
+            lambda q: g(q, coarse), T_ext, tmax, L, 10 * coarse * gap if coarse > irt else xtol
+        )
     if coarse > irt or q_guess is not None:
         # stop at the noise floor of the integration (|T_ext error| ~ irt T_ext)
-        q0 = _secant(
-            lambda q: g(q, irt), q0, 10 * coarse * gap, xtol, 1.0, L, ftol=0.05 * irt * T_ext
-        )
+        ftol = 0.3 * irt * T_ext
+        (qa, fa), (qb, fb) = coarse_pts[-2:] if len(coarse_pts) >= 2 else ((0, 0), (0, 0))
+        f0 = g(q0, irt)
+        if abs(f0) > ftol and qa != qb and fa != fb:
+            # Newton step with the coarse stage's secant slope, then secant
+            q1 = q0 - f0 * (qb - qa) / (fb - fa)
+            q1 = q1 if 1.0 < q1 < L else 0.5 * (q0 + (L if q1 >= L else 1.0))
+            q0 = _secant(lambda q: g(q, irt), q1, 0.0, xtol, 1.0, L, ftol=ftol, f0=(q0, f0))
+        elif abs(f0) > ftol:
+            q0 = _secant(lambda q: g(q, irt), q0, 10 * coarse * gap, xtol, 1.0, L, ftol=ftol)
     q0 = min(max(q0, math.nextafter(1.0, L)), math.nextafter(L, 1.0))  # a fold, however thin
     return q0, memo.get(q0)
 

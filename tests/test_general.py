@@ -90,7 +90,7 @@ def test_general_solver_sees_the_hookean_fold_fail():
 
 @pytest.mark.parametrize("rtol", [1e-4, 1e-6, 1e-8, 1e-10])
 @pytest.mark.parametrize(
-    "r_c, frac", [(0.2, 0.5), (0.4, 0.7), (0.5, 0.0), (0.8, 0.3), (0.4, 0.999)]
+    "r_c, frac", [(0.03, 0.2), (0.2, 0.5), (0.4, 0.7), (0.5, 0.0), (0.8, 0.3), (0.4, 0.999)]
 )
 def test_rtol_is_honoured(rtol, r_c, frac):
     T = frac * cs.T_max(r_c, rtol=1e-12)
