@@ -72,13 +72,6 @@ class Push:
         """Index of the scene step active at ``t``."""
         return self.segments[self._index(t)].step
 
-    def rate(self, t: float) -> float:
-        """``dT_ext/dt`` (T0/s) just after ``t``."""
-        s = self.segments[
-            min(bisect.bisect_right([x.t1 for x in self.segments], t), len(self.segments) - 1)
-        ]
-        return 0.0 if s.t1 == s.t0 else (s.T1 - s.T0) / (s.t1 - s.t0)
-
     def first_reach(self, level: float, t_from: float, t_to: float) -> float | None:
         """Earliest ``t`` in ``[t_from, t_to]`` with ``T_ext(t) >= level``, exactly
         (linear inversion inside the segment), or ``None``."""

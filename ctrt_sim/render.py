@@ -39,9 +39,8 @@ def _frames(res, fps):
     return sorted(keep)
 
 
-def _section(e, tc):
-    """Polyline ``(x, z, h)`` of the right half of the sheet for state ``e``."""
-    p = e.profile(60)
+def _section(e, p, tc):
+    """Polyline ``(x, z, h)`` of the right half of the sheet for state ``e`` (profile ``p``)."""
     z1, z2, z3 = tc / 2 + GAP / 2, -(tc / 2 + GAP / 2), -(tc / 2 + 1.5 * GAP)
     xs, zs, hs = [], [], []
     m1, m2, m3 = (p.region == k for k in (1, 2, 3))
@@ -97,8 +96,11 @@ def render_animation(res, path, fps: int = 20, progress: bool = False, dpi: int 
         r = rows[i]
         if r["phase"] != "ejected":
             states[i] = equilibrium(r["r_c"], r["T_ext_T0"], **kw)
-    hmin = min(float(np.min(e.profile(60).thickness)) for e in states.values()) if states else 0.1
-    R_max = max(e.rim_radius() for e in states.values()) if states else sc.r_m
+    # one profile and rim radius per drawn state (each is an integration)
+    profiles = {i: e.profile(60) for i, e in states.items()}
+    rims = {i: e.rim_radius() for i, e in states.items()}
+    hmin = min(float(np.min(p.thickness)) for p in profiles.values()) if states else 0.1
+    R_max = max(rims.values()) if states else sc.r_m
 
     fig = plt.figure(figsize=(10, 5), dpi=dpi)
     gs = fig.add_gridspec(
@@ -212,12 +214,12 @@ def render_animation(res, path, fps: int = 20, progress: bool = False, dpi: int 
         if r["phase"] == "ejected":
             continue
         e = states[i]
-        x, z, h = _section(e, tc)
+        x, z, h = _section(e, profiles[i], tc)
         segs = np.concatenate([_segments(x, z), _segments(-x, z)])
         hh = np.concatenate([0.5 * (h[1:] + h[:-1])] * 2)
         lc.set_segments(segs)
         lc.set_array(hh)
-        cup(e.rim_radius())
+        cup(rims[i])
         mu = min(e.mu_c, mu_top * 0.98)
         mdot.set_data([t], [mu])
         if r["phase"] == "stick":
@@ -234,10 +236,8 @@ def render_animation(res, path, fps: int = 20, progress: bool = False, dpi: int 
         if progress:
             print(f"\rrendering frame {n + 1}/{total}", end="", file=sys.stderr, flush=True)
     if res.ejected:
-        Rm = sc.r_m * 1.25
-        last = [states[i] for i in idx if i in states]
-        if last:
-            Rm = last[-1].rim_radius()
+        drawn = [i for i in idx if i in rims]
+        Rm = rims[drawn[-1]] if drawn else sc.r_m * 1.25
         lc.set_segments([])
         relaxed.set_data([-Rm, Rm], [0.0, 0.0])
         cup(Rm)

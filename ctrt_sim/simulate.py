@@ -65,9 +65,6 @@ class Result:
     def columns(self) -> list[str]:
         return COLUMNS + (UNIT_COLUMNS if self.scene.units else [])
 
-    def series(self, name: str) -> list:
-        return [r.get(name) for r in self.rows]
-
     def summary(self) -> dict:
         """The ``summary.json`` content (DESIGN.md section 7); deterministic."""
         sc = self.scene

@@ -17,7 +17,6 @@ def test_values_and_steps():
     assert p.T_ext(0.0) == 0.0 and p.T_ext(1.0) == pytest.approx(0.1)
     assert p.T_ext(2.5) == pytest.approx(0.2) and p.T_ext(3.5) == pytest.approx(0.1)
     assert [p.step_at(t) for t in (0.5, 2.5, 3.5)] == [0, 1, 2]
-    assert p.rate(0.5) == pytest.approx(0.1) and p.rate(2.5) == 0.0
 
 
 def test_first_reach_is_exact_and_grid_free():
