@@ -1,43 +1,66 @@
 """ctrt-sim: the coin-through-the-rubber trick from first principles.
 
-Lengths in coin radii R_c, tensions in T0 = 4 G h0 (paper conventions).
+Lengths in coin radii R_c, tensions in T0 = 4 G h0 (paper conventions). The
+package is layered, each layer importing only from those before it:
+``errors`` and ``_checks``; ``model`` (materials, capstan, equilibrium);
+``sim`` (push, scenes, events, the stepper); ``output`` (writers, animation,
+plots); the wings ``figures``, ``sweep`` and ``bench``; and ``cli``.
 """
 
-from .equilibrium import (
-    Equilibrium,
-    Profile,
+from . import simulate as _simulate_module  # noqa: F401 (the old path ctrt_sim.simulate)
+from ._version import __version__
+from .errors import (
+    BeyondLimitError,
+    CannotHoldError,
+    CtrtError,
+    InputError,
+    NoEquilibriumError,
+    NotRealizableError,
+    SceneError,
+    SolverError,
+)
+from .model.batch import equilibrium_batch, fold_family, release_tension_batch
+from .model.equilibrium import (
     T_max,
     equilibrium,
     equilibrium_at_hole,
     release_state,
     release_tension,
+    rest_friction,
 )
-from .errors import CtrtError, InputError, NoEquilibriumError, SceneError, SolverError
-from .materials import MATERIALS, get_material
-from .scene import Scene, load_scene, scene_from_dict
-from .simulate import Event, Result, simulate
+from .model.materials import MATERIALS, get_material
+from .model.state import Equilibrium, Profile
+from .sim.result import Event, Result
+from .sim.scene import Scene, load_scene, scene_from_dict
+from .sim.stepper import simulate
 
 __all__ = [
+    "BeyondLimitError",
+    "CannotHoldError",
     "CtrtError",
     "Equilibrium",
     "Event",
     "InputError",
     "MATERIALS",
     "NoEquilibriumError",
+    "NotRealizableError",
     "Profile",
     "Result",
     "Scene",
     "SceneError",
     "SolverError",
     "T_max",
+    "__version__",
     "equilibrium",
     "equilibrium_at_hole",
+    "equilibrium_batch",
+    "fold_family",
     "get_material",
     "load_scene",
     "release_state",
     "release_tension",
+    "release_tension_batch",
+    "rest_friction",
     "scene_from_dict",
     "simulate",
 ]
-
-__version__ = "0.1.0"

@@ -1,25 +1,29 @@
-"""Command line: ``ctrt-sim run | validate | solve | figures | bench``.
+"""Command line: ``ctrt-sim run | validate | solve | figures | bench | sweep``.
 
-Only this module (and the writers it calls) touches files and the terminal.
-Errors a user can fix exit with status 2 and one line on stderr.
+This module owns argparse and every command's ``main``; it is the only one that
+prints (progress bars go through :mod:`ctrt_sim._progress`, which it turns on
+when stderr is a terminal). Errors a user can fix exit with status 2 and one
+line on stderr. Each command imports what it needs when it runs.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
+from . import _progress
 from .errors import CtrtError
 
 
 def _cmd_solve(args) -> int:
-    from .equilibrium import equilibrium
+    from .model.equilibrium import equilibrium
 
     e = equilibrium(args.r_c, args.T_ext, material=args.material, r_m=args.r_m, rtol=args.rtol)
     print(e)
     if args.out:
-        from .plotting import plot_profile
+        from .output.plots import plot_profile
 
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
@@ -31,7 +35,7 @@ def _cmd_solve(args) -> int:
 
 
 def _cmd_validate(args) -> int:
-    from .scene import load_scene
+    from .sim.scene import load_scene
 
     sc = load_scene(args.scene)
     effects = [
@@ -52,14 +56,14 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_run(args) -> int:
-    from .outputs import write_run
-    from .scene import load_scene
-    from .simulate import simulate
+    from .output.writers import write_run
+    from .sim.scene import load_scene
+    from .sim.stepper import simulate
 
     sc = load_scene(args.scene)  # a bad scene stops here: nothing is written
     out = Path(args.out) if args.out else Path("outputs") / Path(args.scene).stem
     res = simulate(sc)
-    written = write_run(res, out, progress=sys.stderr.isatty())
+    written = write_run(res, out)
     rel = res.first("slip_start")
     ej = res.first("ejection")
     print(
@@ -75,14 +79,63 @@ def _cmd_run(args) -> int:
     return 0
 
 
-def _lazy(module: str, args) -> int:
-    """Run ``ctrt_sim.<module>.main(args)``; imported only when asked for."""
-    import importlib
+def _cmd_figures(args) -> int:
+    """Write the figure set; 1 if a figure could not be made (the others are still written)."""
+    from .figures import make_figures
 
-    return importlib.import_module(f"ctrt_sim.{module}").main(args)
+    failed = []
+
+    def on_error(name, err):
+        failed.append(name)
+        print(f"ctrt-sim: error: figure {name}: {err}", file=sys.stderr)
+
+    t0 = time.perf_counter()
+    paths = make_figures(Path(args.out), log=lambda p: print(p, flush=True), on_error=on_error)
+    print(f"{len(paths)} figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    return 1 if failed else 0
+
+
+def _cmd_bench(args) -> int:
+    from .bench import run
+
+    for p in run(Path(args.out), quick=args.quick, log=lambda s: print(s, file=sys.stderr)):
+        print(f"wrote {p}")
+    return 0
+
+
+def _cmd_sweep(args) -> int:
+    """A bad sweep file raises :class:`SceneError` before anything is written."""
+    from .sweep.run import run_sweep
+    from .sweep.spec import SWEEP_CSV, load_sweep
+
+    sweep = load_sweep(args.sweep)
+    out = Path(args.out) if args.out else Path("outputs") / Path(args.sweep).stem
+    res = run_sweep(sweep, out, executor=args.executor, workers=args.workers, address=args.address)
+    for w in res.warnings:
+        print(f"ctrt-sim: warning: {w}", file=sys.stderr)
+    if sweep.keys:
+        st: dict[str, int] = {}
+        for r in res.rows.values():
+            st[r["status"]] = st.get(r["status"], 0) + 1
+        where = "on Dask" if args.executor == "dask" else "locally"
+        print(
+            f"{sweep.name}: {len(res.rows)} points ({len(res.computed)} computed {where}, "
+            f"{len(res.skipped)} already in {SWEEP_CSV}): "
+            + ", ".join(f"{n} {s}" for s, n in sorted(st.items()))
+        )
+    if res.map_seconds:
+        print(
+            "map: "
+            + ", ".join(f"{m} {s:.2f} s" for m, s in res.map_seconds.items())
+            + f" ({len(sweep.map.r_c)} x {len(sweep.map.mu_s)} points each)"
+        )
+    for p in res.written:
+        print(f"wrote {p}")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``ctrt-sim`` argument parser (every command and option)."""
     p = argparse.ArgumentParser(
         prog="ctrt-sim",
         description="Coin-through-the-rubber trick: equilibrium, slip and ejection.",
@@ -112,12 +165,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     f = sub.add_parser("figures", help="reproduce the paper's figures (and more) as PNG")
     f.add_argument("--out", default="outputs/figures")
-    f.set_defaults(func=lambda a: _lazy("figures", a))
+    f.set_defaults(func=_cmd_figures)
 
     b = sub.add_parser("bench", help="work-precision study: what accuracy costs in time")
     b.add_argument("--quick", action="store_true", help="a shorter run (under 2 minutes)")
     b.add_argument("--out", default="outputs/bench")
-    b.set_defaults(func=lambda a: _lazy("bench", a))
+    b.set_defaults(func=_cmd_bench)
 
     w = sub.add_parser("sweep", help="parameter sweep over a base scene; the 'will it work?' map")
     w.add_argument("sweep", help="sweep file (TOML)")
@@ -125,13 +178,15 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--executor", choices=["local", "dask"], default="local")
     w.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
     w.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
-    w.set_defaults(func=lambda a: _lazy("sweep", a))
+    w.set_defaults(func=_cmd_sweep)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``ctrt-sim``; returns the exit status (0 ok, 1 a run failed, 2 bad input)."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    _progress.enable(sys.stderr.isatty())
     try:
         return args.func(args)
     except CtrtError as e:

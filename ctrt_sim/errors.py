@@ -1,16 +1,44 @@
 """The one error hierarchy of ctrt-sim. Every class is a ``ValueError``.
 
+Callers decide what to do by the class of an error and its attributes, never
+by its message text.
+
 - :class:`CtrtError`: base of everything the package raises on purpose.
-- :class:`InputError`: an argument is out of its allowed range (names it).
-- :class:`NoEquilibriumError`: the arguments are fine but no folded equilibrium
-  exists there (for example ``T_ext`` above ``T_max(r_c)``).
+  ``key`` names the argument or scene key at fault when there is one.
+- :class:`InputError`: an argument is out of its allowed range.
+- :class:`NoEquilibriumError`: the arguments are fine but no folded
+  equilibrium exists there (for example ``T_ext`` above ``T_max(r_c)``).
+
+  - :class:`CannotHoldError`: the pocket cannot hold even at rest
+    (``mu_c(r_c, T_ext = 0) > mu_s``); ``mu_rest`` and ``mu_s`` say by how much.
+  - :class:`NotRealizableError`: the state exists in the model but is not
+    physical (a Hookean fold with ``R' >= 0`` inside region 2, paper Sect. 2.1.3).
+  - :class:`FoldLostError`: region 2 reaches ``R' = 0`` while being integrated.
+  - :class:`BeyondLimitError`: a stretch beyond the material's limit (Gent's
+    locking stretch).
+
 - :class:`SolverError`: a numerical solve failed; the message says where.
-- :class:`SceneError`: a scene or sweep file is wrong (names file and key).
+- :class:`SceneError`: a scene or sweep file is wrong; ``source`` is the file,
+  ``problems`` the list of one-line problems (``key`` is the first key named).
 """
+
+from __future__ import annotations
 
 
 class CtrtError(ValueError):
-    """Base class of all errors ctrt-sim raises on purpose."""
+    """Base class of all errors ctrt-sim raises on purpose.
+
+    Parameters
+    ----------
+    message : str
+        One line saying what is wrong and what is allowed.
+    key : str, optional
+        The argument or scene key at fault (for example ``"r_m"``).
+    """
+
+    def __init__(self, message: str = "", *, key: str | None = None):
+        super().__init__(message)
+        self.key = key
 
 
 class InputError(CtrtError):
@@ -21,9 +49,58 @@ class NoEquilibriumError(CtrtError):
     """No folded (pocket) equilibrium exists for the given arguments."""
 
 
+class CannotHoldError(NoEquilibriumError):
+    """The pocket cannot hold even at rest: ``mu_c(r_c, T_ext = 0) > mu_s``.
+
+    Attributes
+    ----------
+    mu_rest : float
+        The friction coefficient the pocket needs at rest.
+    mu_s : float
+        The static friction coefficient available.
+    """
+
+    def __init__(self, message: str, *, mu_rest: float, mu_s: float, key: str | None = None):
+        super().__init__(message, key=key)
+        self.mu_rest = mu_rest
+        self.mu_s = mu_s
+
+
+class NotRealizableError(NoEquilibriumError):
+    """The model has a state there, but it is not physically realizable."""
+
+
+class FoldLostError(NoEquilibriumError):
+    """Region 2 reached ``R' = 0``: the fold (pocket) is not realizable there."""
+
+
+class BeyondLimitError(NoEquilibriumError):
+    """A stretch beyond the material's limit (for example Gent's locking stretch)."""
+
+
 class SolverError(CtrtError):
     """A numerical solve did not converge; the message gives the state."""
 
 
 class SceneError(CtrtError):
-    """A scene file is malformed: one line naming the file, key, value and what is allowed."""
+    """A scene or sweep file is malformed: one line naming the file, key, value and what is allowed.
+
+    Attributes
+    ----------
+    source : str or None
+        The file (or ``"<scene>"`` for a dict).
+    problems : list of str
+        Every problem found, one line each (the message joins them with ``"; "``).
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        source: str | None = None,
+        problems: list[str] | None = None,
+        key: str | None = None,
+    ):
+        super().__init__(message, key=key)
+        self.source = source
+        self.problems = list(problems or [])

@@ -26,3 +26,59 @@ def base_scene(**over):
         else:
             d[k] = v
     return d
+
+
+@pytest.fixture(scope="session")
+def installed_copy(tmp_path_factory):
+    """ctrt-sim installed the plain way (``pip install .``, not editable) into its own
+    folder, and an empty working folder elsewhere: ``(run, workdir)`` where
+    ``run(*args)`` runs ``python -m ctrt_sim ARGS`` on that copy."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    base = tmp_path_factory.mktemp("plain-install")
+    src, site, work = base / "src", base / "site", base / "elsewhere"
+    work.mkdir()
+    # build from a copy, so that the build leaves nothing behind in the source tree
+    for name in ("ctrt_sim", "scenarios"):
+        shutil.copytree(ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, src / name)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--no-deps",
+            "--target",
+            str(site),
+            str(src),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    env = dict(os.environ, PYTHONPATH=str(site))
+    where = subprocess.run(
+        [sys.executable, "-c", "import ctrt_sim; print(ctrt_sim.__file__)"],
+        cwd=work,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert where.startswith(str(site)), where  # the installed copy, not the source tree
+
+    def run(*args):
+        return subprocess.run(
+            [sys.executable, "-m", "ctrt_sim", *args],
+            cwd=work,
+            env=env,
+            capture_output=True,
+            text=True,
+        )
+
+    return run, work

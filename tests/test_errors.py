@@ -5,15 +5,13 @@ time series; results agree across methods."""
 import math
 import warnings
 
-import numpy as np
 import pytest
 from conftest import base_scene
 
 import ctrt_sim as cs
-from ctrt_sim import materials as mm
-from ctrt_sim.outputs import write_run
-from ctrt_sim.scene import scene_from_dict
-from ctrt_sim.simulate import simulate
+from ctrt_sim import scene_from_dict, simulate
+from ctrt_sim.model import materials as mm
+from ctrt_sim.output.writers import write_run
 
 MATERIALS = ["hookean", "neo-hookean", mm.MooneyRivlin(0.2), mm.Gent(30.0)]
 
@@ -69,7 +67,7 @@ def test_error_hierarchy():
 def test_mid_run_failure_stops_with_a_message_and_keeps_the_series(monkeypatch, tmp_path):
     import importlib
 
-    simmod = importlib.import_module("ctrt_sim.simulate")  # the module, not cs.simulate
+    simmod = importlib.import_module("ctrt_sim.sim.stepper")  # the module, not cs.simulate
 
     real = simmod.equilibrium
     calls = {"n": 0}
@@ -99,15 +97,6 @@ def test_scene_results_agree_across_tolerances():
         assert ea.kind == eb.kind
         assert ea.T_ext == pytest.approx(eb.T_ext, rel=1e-5)
         assert ea.r_c == pytest.approx(eb.r_c, rel=1e-5)
-
-
-def test_batch_and_scalar_paths_agree_on_a_grid():
-    from ctrt_sim.batch import release_tension_batch
-
-    r_c = np.array([0.25, 0.4, 0.6])
-    out = release_tension_batch(r_c, 1.0)
-    for x, T in zip(r_c, out["T_release"], strict=True):
-        assert T == pytest.approx(cs.release_tension(x, 1.0), rel=1e-7)
 
 
 def test_hookean_beyond_validity_is_flagged_not_returned_as_valid():

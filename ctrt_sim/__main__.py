@@ -1,0 +1,7 @@
+"""``python -m ctrt_sim ...`` is ``ctrt-sim ...``."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,189 @@
+"""Curves of the model that the figures draw: pure functions of plain numbers and arrays.
+
+Lengths in coin radii, tensions in T0 = 4 G h0, the held edge at ``r_m = 1.2``
+unless told. No matplotlib here. States the model does not have (beyond
+``T_max``, beyond a material's stretch limit) are left out; states that exist
+but are not realizable carry ``valid = False``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._checks import R_M_DEFAULT
+from ..errors import CtrtError, NoEquilibriumError
+from ..model._roots import brent
+from ..model.batch import equilibrium_batch, fold_family, release_tension_batch
+from ..model.equilibrium import T_max, equilibrium
+from ..model.materials import get_material
+
+
+def _tmax_or_nan(r_c, material, r_m):
+    try:
+        return T_max(float(r_c), material=material, r_m=r_m)
+    except CtrtError:
+        return math.nan
+
+
+def fold_end(T_ext, material, r_m=R_M_DEFAULT, lo=0.01, hi=0.999):
+    """The ``r_c`` where ``T_max(r_c) = T_ext``: there ``r_h -> r_c`` and ``R_h -> 1``
+    (the fold vanishes). ``1.0`` for ``T_ext = 0``; ``nan`` if ``T_ext`` exceeds
+    ``T_max`` everywhere in ``[lo, hi]``. ``T_max`` falls with ``r_c``."""
+    if T_ext <= 0.0:
+        return 1.0
+    grid = np.linspace(lo, hi, 40)
+    tm = np.array([_tmax_or_nan(x, material, r_m) for x in grid])
+    above = np.flatnonzero(np.isfinite(tm) & (tm > T_ext))
+    if above.size == 0:
+        return math.nan
+    i = above[-1]
+    if i == grid.size - 1:
+        return math.nan  # still holds at hi: the end is beyond the grid
+    return brent(
+        lambda x: _tmax_or_nan(x, material, r_m) - T_ext,
+        grid[i],
+        grid[i + 1],
+        xtol=1e-12,
+        what="fold end",
+    )
+
+
+def rh_vs_rc(material, T_ext, *, r_m=R_M_DEFAULT, n=120, lo=0.01):
+    """Hole radius ``R_h`` against ``r_c`` at fixed edge tension (batch solver).
+
+    Returns ``dict(T_ext, r_c, R_h, r_c_end)``: only valid states, on a grid
+    crowded towards ``r_c_end`` (where ``R_h -> 1``, see :func:`fold_end`).
+    ``r_c_end`` is ``nan`` when the computed curve does not reach it (the states
+    near the end are not realizable, or the end lies beyond the grid).
+    """
+    end = fold_end(T_ext, material, r_m, lo=lo)
+    hi = end if math.isfinite(end) else 0.999
+    s = np.linspace(0.0, 1.0, n + 1)[:-1]
+    r_c = lo + (hi - lo) * (1.0 - (1.0 - s) ** 2)
+    if math.isfinite(end):  # a few points right at the end, where R_h bends up to 1
+        r_c = np.concatenate([r_c, end - (end - r_c[-1]) * np.geomspace(0.3, 1e-4, 4)])
+    d = equilibrium_batch(r_c, T_ext, material=material, r_m=r_m)
+    ok = d["valid"] & np.isfinite(d["R_h"])
+    if not (ok[-1] and math.isfinite(end)):
+        end = math.nan
+    return dict(T_ext=float(T_ext), r_c=r_c[ok], R_h=d["R_h"][ok], r_c_end=end)
+
+
+def _mu_rest(material, r_c, r_m):
+    try:
+        return equilibrium(float(r_c), 0.0, material=material, r_m=r_m).mu_c
+    except CtrtError:
+        return math.nan
+
+
+def release_locus(material, mu, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99):
+    """Stability limit (paper Fig. 17, dashed): the state with ``mu_c = mu`` for each ``r_c``.
+
+    Returns ``dict(mu, r_c, R_h, T_release, ends)`` where the pocket holds at rest
+    (``mu_c(r_c, T_ext = 0) <= mu``); elsewhere there is no release state. Where
+    the locus stops because the rest state itself reaches ``mu_c = mu``, that
+    ``r_c`` is found (``ends``) and the locus is closed there at ``T_release = 0``,
+    on the ``T_ext = 0`` curve.
+    """
+    r_c = np.linspace(lo, hi, n)
+    r_c = r_c[
+        get_material(material).top_within_limit(r_c)
+    ]  # beyond a stretch limit the batch cannot integrate
+    d = release_tension_batch(r_c, mu, material=material, r_m=r_m)
+    ok = d["holds"] & np.isfinite(d["R_h"]) & np.isfinite(d["T_release"])
+    f = d["mu_rest"] - mu
+    ends, extra = [], []
+    for i in np.flatnonzero(ok[:-1] != ok[1:]):
+        if not (np.isfinite(f[i]) and np.isfinite(f[i + 1]) and f[i] * f[i + 1] < 0):
+            continue  # the locus stops for another reason (e.g. not realizable)
+        x = brent(
+            lambda x: _mu_rest(material, x, r_m) - mu,
+            r_c[i],
+            r_c[i + 1],
+            xtol=1e-10,
+            what="locus end",
+        )
+        ends.append(x)
+        inside = r_c[i] if ok[i] else r_c[i + 1]
+        extra.append(x + (inside - x) * np.geomspace(0.5, 1e-3, 6))
+    x_all, R_all, T_all = r_c[ok], d["R_h"][ok], d["T_release"][ok]
+    if extra:
+        xe = np.concatenate(extra)
+        de = release_tension_batch(xe, mu, material=material, r_m=r_m)
+        ke = de["holds"] & np.isfinite(de["R_h"]) & np.isfinite(de["T_release"])
+        x0 = np.array(ends)
+        R0 = np.array([equilibrium(x, 0.0, material=material, r_m=r_m).R_h for x in x0])
+        x_all = np.concatenate([x_all, xe[ke], x0])
+        R_all = np.concatenate([R_all, de["R_h"][ke], R0])
+        T_all = np.concatenate([T_all, de["T_release"][ke], np.zeros(x0.size)])
+    order = np.argsort(x_all)
+    return dict(mu=float(mu), r_c=x_all[order], R_h=R_all[order], T_release=T_all[order], ends=ends)
+
+
+def crossings(locus, T_ext):
+    """Where the stability limit ``locus`` meets the curve at ``T_ext``: the ``r_c``
+    with ``T_release(r_c) = T_ext`` (linear interpolation); ``(r_c, R_h)`` or None."""
+    x, T, R = locus["r_c"], locus["T_release"], locus["R_h"]
+    f = T - T_ext
+    idx = np.flatnonzero((f[:-1] > 0) & (f[1:] <= 0))
+    if idx.size == 0:
+        return None
+    i = idx[0]
+    w = f[i] / (f[i] - f[i + 1])
+    return float(x[i] + w * (x[i + 1] - x[i])), float(R[i] + w * (R[i + 1] - R[i]))
+
+
+def profile_state(material, r_c, T_ext, *, r_m=R_M_DEFAULT, n=160):
+    """One equilibrium and its profile over the three regions, as plain arrays.
+
+    Returns ``dict(material, r_c, T_ext, r_h, R_h, mu_c, valid, reason, r, R, T_r,
+    T_phi, thickness, region)``, or ``dict(..., valid=False, reason=...)`` without
+    arrays when there is no equilibrium (``T_ext > T_max``).
+    """
+    base = dict(material=str(material), r_c=float(r_c), T_ext=float(T_ext))
+    try:
+        e = equilibrium(r_c, T_ext, material=material, r_m=r_m)
+    except NoEquilibriumError as err:
+        return dict(base, valid=False, reason=str(err))
+    p = e.profile(n)
+    return dict(
+        base,
+        r_h=e.r_h,
+        R_h=e.R_h,
+        mu_c=e.mu_c,
+        valid=e.valid,
+        reason=e.reason,
+        r=np.asarray(p.r),
+        R=np.asarray(p.R),
+        T_r=np.asarray(p.T_r),
+        T_phi=np.asarray(p.T_phi),
+        thickness=np.asarray(p.thickness),
+        region=np.asarray(p.region),
+    )
+
+
+def mu_vs_rh(material, r_c, *, r_m=R_M_DEFAULT, n=160):
+    """``mu_c(r_h)`` at fixed ``r_c`` (paper Figs. 12, 16), from ``r_h -> r_c``
+    (``T_ext -> T_max``) to the rest hole (``T_ext = 0``).
+
+    Returns ``dict(r_c, r_h, mu_c, valid, r_h_rest, mu_rest)`` ordered by ``r_h``;
+    ``valid`` is the model's flag (Hookean: False where the fold has ``R' >= 0``);
+    an empty curve when ``r_c`` is beyond the material's limit.
+    """
+    empty = dict(r_c=float(r_c), r_h=np.array([]), mu_c=np.array([]), valid=np.array([], bool))
+    try:
+        f = fold_family(r_c, material=material, r_m=r_m, n=n)
+    except CtrtError:
+        return dict(empty, r_h_rest=math.nan, mu_rest=math.nan)
+    keep = np.isfinite(f["mu_c"]) & np.isfinite(f["r_h"])
+    rest = np.flatnonzero(keep & (f["T_ext"] == 0.0))
+    return dict(
+        r_c=float(r_c),
+        r_h=f["r_h"][keep],
+        mu_c=f["mu_c"][keep],
+        valid=f["valid"][keep],
+        r_h_rest=float(f["r_h"][rest[0]]) if rest.size else math.nan,
+        mu_rest=float(f["mu_c"][rest[0]]) if rest.size else math.nan,
+    )

@@ -1,0 +1,189 @@
+"""The data of each figure: one pure function per figure, plain floats and arrays.
+
+``figNN_data()`` computes what paper Fig. NN shows (with the paper's parameters);
+the ``materials_*`` and ``timeline`` functions compute the extras. The drawing
+functions in :mod:`ctrt_sim.figures.paper` and :mod:`ctrt_sim.figures.extras`
+take these dicts, so tests can check what is plotted against the model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import R_M_DEFAULT as R_M
+from .._resources import scenario_path
+from ..model.batch import equilibrium_batch
+from ..model.materials import get_material
+from ..output.timeline import timeline_data as run_timeline
+from ..sim.scene import load_scene
+from ..sim.stepper import simulate
+from .curves import crossings, mu_vs_rh, profile_state, release_locus, rh_vs_rc
+
+PROFILE_RC = (0.5, 0.2)  # Figs. 7-9, 13, 14: panels (a) and (b)
+TENSIONS = (0.0, 0.05, 0.10, 0.15, 0.20)  # "various" T_ext in T0, below T_max(0.5)
+MODEL_TENSIONS = (0.0, 0.10)  # Figs. 13, 14: (a) and (b)
+FIG12_RC = (0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7)
+FIG16_RC = (0.2, 0.3, 0.5, 0.7)
+FIG17_MU = (0.6, 0.8, 1.1)  # 1.1: latex on aluminium (paper ref. 16)
+SCENE = "classic_quarter.toml"
+
+
+def materials4():
+    """The four materials compared in the extras: ``[(key, material), ...]``."""
+    return [
+        ("hookean", get_material("hookean")),
+        ("neo-hookean", get_material("neo-hookean")),
+        ("mooney-rivlin", get_material("mooney-rivlin", C01_over_C10=0.1)),
+        ("gent", get_material("gent", J_m=30)),
+    ]
+
+
+def fig06_data(tensions=TENSIONS, r_m=R_M):
+    """Fig. 6: Hookean ``R_h(r_c)`` for several ``T_ext``."""
+    return dict(
+        material="hookean",
+        r_m=r_m,
+        curves=[rh_vs_rc("hookean", T, r_m=r_m) for T in tensions],
+    )
+
+
+def profiles_data(material="hookean", r_cs=PROFILE_RC, tensions=TENSIONS, r_m=R_M):
+    """Figs. 7-9: profiles (``R``, tensions, thickness) for panels ``r_c`` x ``T_ext``."""
+    return dict(
+        material=material,
+        r_m=r_m,
+        panels=[
+            dict(r_c=rc, states=[profile_state(material, rc, T, r_m=r_m) for T in tensions])
+            for rc in r_cs
+        ],
+    )
+
+
+fig07_data = fig08_data = fig09_data = profiles_data
+
+
+def fig12_data(r_cs=FIG12_RC, r_m=R_M):
+    """Fig. 12: Hookean ``mu_c(r_h)`` for several ``r_c``, with validity flags."""
+    return dict(r_m=r_m, curves=[mu_vs_rh("hookean", rc, r_m=r_m) for rc in r_cs])
+
+
+def models_profile_data(r_c, tensions=MODEL_TENSIONS, models=("hookean", "neo-hookean"), r_m=R_M):
+    """Figs. 13 (``r_c = 0.5``), 14 (``r_c = 0.2``): ``R(r)`` of several models at
+    each ``T_ext`` (one panel per tension)."""
+    mats = dict(materials4())
+    return dict(
+        r_c=r_c,
+        r_m=r_m,
+        panels=[
+            dict(
+                T_ext=T,
+                r_c=r_c,
+                states={m: profile_state(mats.get(m, m), r_c, T, r_m=r_m) for m in models},
+            )
+            for T in tensions
+        ],
+    )
+
+
+def fig13_data(r_m=R_M):
+    """Fig. 13: ``R(r)``, Hookean and neo-Hookean, ``r_c = 0.5``, ``T_ext = 0`` and ``0.10 T0``."""
+    return models_profile_data(0.5, r_m=r_m)
+
+
+def fig14_data(r_m=R_M):
+    """Fig. 14: as Fig. 13 at ``r_c = 0.2``."""
+    return models_profile_data(0.2, r_m=r_m)
+
+
+def fig15_data(r_m=R_M, T_ext=0.0):
+    """Fig. 15: ``R_h(r_c)`` at ``T_ext = 0``, Hookean and neo-Hookean, and their
+    relative difference on a common grid."""
+    h = rh_vs_rc("hookean", T_ext, r_m=r_m)
+    nh = rh_vs_rc("neo-hookean", T_ext, r_m=r_m)
+    x = np.intersect1d(h["r_c"], nh["r_c"])
+    Rh = np.interp(x, h["r_c"], h["R_h"])
+    Rn = np.interp(x, nh["r_c"], nh["R_h"])
+    return dict(T_ext=T_ext, r_m=r_m, hookean=h, neo=nh, r_c=x, rel_diff=(Rn - Rh) / Rh, R_h_hk=Rh)
+
+
+def fig16_data(r_cs=FIG16_RC, r_m=R_M):
+    """Fig. 16: ``mu_c(r_h)`` for several ``r_c``, Hookean and neo-Hookean."""
+    return dict(
+        r_m=r_m,
+        hookean=[mu_vs_rh("hookean", rc, r_m=r_m) for rc in r_cs],
+        neo=[mu_vs_rh("neo-hookean", rc, r_m=r_m) for rc in r_cs],
+    )
+
+
+def fig17_data(tensions=TENSIONS, mus=FIG17_MU, r_m=R_M, material="neo-hookean"):
+    """Fig. 17: neo-Hookean ``R_h(r_c)`` at several ``T_ext`` (solid) and the
+    stability limits ``mu_c = mu`` (dashed), with their crossings (release points)."""
+    curves = [rh_vs_rc(material, T, r_m=r_m) for T in tensions]
+    loci = [release_locus(material, mu, r_m=r_m) for mu in mus]
+    cross = [
+        dict(T_ext=c["T_ext"], mu=lo["mu"], point=crossings(lo, c["T_ext"]))
+        for lo in loci
+        for c in curves
+        if c["T_ext"] > 0
+    ]
+    return dict(material=material, r_m=r_m, curves=curves, loci=loci, crossings=cross)
+
+
+# ---------------------------------------------------------------------- extras
+
+
+def materials_rh_data(tensions=(0.0, 0.10), r_m=R_M):
+    """Extra: ``R_h(r_c)`` for the four materials, one panel per ``T_ext``."""
+    return dict(
+        r_m=r_m,
+        panels=[
+            dict(T_ext=T, curves={k: rh_vs_rc(m, T, r_m=r_m) for k, m in materials4()})
+            for T in tensions
+        ],
+    )
+
+
+def materials_mu_data(r_cs=(0.5, 0.3), r_m=R_M):
+    """Extra: ``mu_c(r_h)`` for the four materials, one panel per ``r_c``."""
+    return dict(
+        r_m=r_m,
+        panels=[
+            dict(r_c=rc, curves={k: mu_vs_rh(m, rc, r_m=r_m) for k, m in materials4()})
+            for rc in r_cs
+        ],
+    )
+
+
+def materials_release_data(mus=(0.6, 1.1), r_m=R_M, n=60):
+    """Extra: release tension ``T_release(r_c)`` (``mu_c = mu_s``) for the four
+    materials and the largest tension a fold carries, ``T_max(r_c)``."""
+    out = dict(r_m=r_m, mus=mus, release={}, tmax={})
+    r_c = np.linspace(0.05, 0.95, n)
+    for k, m in materials4():
+        tm = equilibrium_batch(r_c, 0.0, material=m, r_m=r_m)["T_max"]
+        ok = np.isfinite(tm) & m.top_within_limit(r_c)
+        out["tmax"][k] = dict(r_c=r_c[ok], T_max=tm[ok])
+        out["release"][k] = [release_locus(m, mu, r_m=r_m, n=n, lo=0.05, hi=0.95) for mu in mus]
+    return out
+
+
+def materials_profile_data(r_cs=(0.5, 0.3), T_ext=0.10, r_m=R_M):
+    """Extra: ``R(r)`` for the four materials (like Figs. 13/14 (b))."""
+    return dict(
+        T_ext=T_ext,
+        r_m=r_m,
+        panels=[
+            dict(
+                r_c=rc,
+                T_ext=T_ext,
+                states={k: profile_state(m, rc, T_ext, r_m=r_m) for k, m in materials4()},
+            )
+            for rc in r_cs
+        ],
+    )
+
+
+def timeline_data(scene_path=None):
+    """Extra: a simulated push (default: the shipped ``classic_quarter`` scene) as arrays
+    (see :func:`ctrt_sim.output.timeline.timeline_data`)."""
+    return run_timeline(simulate(load_scene(scene_path or scenario_path(SCENE))))

@@ -1,0 +1,202 @@
+"""Many shooting states at once: arrays of ``(r_c, T_ext)`` or ``(r_c, mu_s)`` solved
+together with numpy (the ``"shooting"`` solver's array half).
+
+Same physics and formulation as the scalar solver (phase-plane shooting from the
+hole, :mod:`ctrt_sim.model.shooting`), vectorised: each region is integrated for
+the whole batch with one shared step, and the hole stretch ``q`` of every element
+is found by a vectorised Illinois iteration in the same linearising coordinates
+as the scalar solver. Inputs arrive checked and flattened (:mod:`ctrt_sim.model.batch`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import shooting as sh
+from ._roots import illinois
+from .capstan import mu_c as capstan_mu_c
+from .capstan import top_tension
+from .materials import radial_tension
+
+Z_FAR = math.log(1e-15)  # a fold 1e-15 from vanishing: the far end of the q bracket
+
+
+def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
+    """``(q, tau_c, N_c)`` with ``T_ext(q) = T`` on ``[1, L]`` per element.
+
+    The root is sought in coordinates that make the function nearly straight:
+    ``y = T_ext/T_max ~ 1 - (1 - x)^p`` with ``x = (q - 1)/(L - 1)``, so
+    ``F = ln(1 - y) - ln(1 - T/T_max)`` is close to linear in ``z = ln(1 - x)``.
+    ``F(0) = -ln(1 - T/T_max) > 0`` is exact; the far end ``z = ln(1e-15)`` starts
+    from the ``p = 2`` model.
+    """
+    lyt = np.log1p(-T / tmax)
+    q = np.full_like(rc, np.nan)
+    tau_c = np.full_like(rc, np.nan)
+    N_c = np.full_like(rc, np.nan)
+    last_T = np.full_like(rc, np.nan)
+
+    def F(z, idx):
+        x = 1.0 - np.expm1(z) * (L[idx] - 1.0)
+        tau, N = sh.region2_batch(mat, x, L[idx], rtol)
+        r_h = rc[idx] * np.exp(tau)
+        a_m, b_m = sh.region3_batch(mat, x, np.log(r_m / r_h), rtol)
+        Tx = mat.T_radial(a_m, b_m)
+        q[idx], tau_c[idx], N_c[idx], last_T[idx] = x, tau, N, Tx
+        return np.log1p(-np.minimum(Tx / tmax[idx], 1.0 - 1e-16)) - lyt[idx]
+
+    def converged(idx, z, fz, a, b):
+        close = np.abs(last_T[idx] - T[idx]) <= 1e-3 * rtol * np.maximum(T[idx], 1e-300)
+        return close | (np.abs(b - a) <= 1e-3 * rtol * np.abs(z))
+
+    illinois(F, np.full_like(rc, Z_FAR), np.zeros_like(rc), 2.0 * Z_FAR - lyt, -lyt, converged, 60)
+    return q, tau_c, N_c
+
+
+def equilibrium_batch(mat, rc, T, r_m, rtol):
+    """Arrays ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max, valid`` (flat)."""
+    L = 1.0 / rc
+    W1_top = mat.derivs(L, L)[0]
+    top_ok = mat.top_within_limit(rc)
+    tmax = np.full_like(rc, np.nan)
+    if top_ok.any():
+        a_m, b_m = sh.region3_batch(mat, L[top_ok], np.log(r_m / rc[top_ok]), rtol)
+        tmax[top_ok] = mat.T_radial(a_m, b_m)
+    ok = top_ok & (T < tmax)
+    q = np.where(T == 0, 1.0, np.nan)
+    tau_c = np.full_like(rc, np.nan)
+    N_c = np.full_like(rc, np.nan)
+    # near T_max mu_c ~ -ln(1/r_c - q)/pi amplifies errors in q by ~T_max/(T_max - T):
+    # solve those elements with a tighter tolerance (buckets of powers of ten)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.clip(3.0 * (tmax - T) / tmax, 1e-4, 1.0)
+    bucket = np.floor(np.log10(np.where(np.isfinite(scale), scale, 1.0)))
+    run = ok & (T > 0)
+    for b in np.unique(bucket[run]):
+        sel = np.flatnonzero(run & (bucket == b))
+        q[sel], tau_c[sel], N_c[sel] = _solve_q(
+            mat, rc[sel], T[sel], L[sel], tmax[sel], r_m, rtol * 10.0**b
+        )
+    rest = ok & (T == 0)
+    if rest.any():
+        tau_c[rest], N_c[rest] = sh.region2_batch(mat, np.ones(rest.sum()), L[rest], rtol)
+    r_h = rc * np.exp(tau_c)
+    mu = capstan_mu_c(W1_top, N_c)
+    valid = ok & np.isfinite(mu) & (N_c > 0) & (r_h < r_m)
+    nan = np.nan
+    return dict(
+        r_c=rc,
+        T_ext=T,
+        r_h=np.where(valid, r_h, nan),
+        R_h=np.where(valid, q * r_h, nan),
+        T_top=top_tension(mat, rc),
+        T_bottom=np.where(valid, radial_tension(N_c, L), nan),
+        mu_c=np.where(valid, mu, nan),
+        T_max=tmax,
+        valid=valid,
+    )
+
+
+def release_batch(mat, rc, mu, r_m, rtol):
+    """Arrays ``r_c, mu_s, T_release, mu_rest, holds, r_h, R_h`` (flat).
+
+    ``mu_c`` depends on region 2 alone, so the root ``mu_c(q) = mu_s`` is found
+    with region-2 integrations only, in ``u = ln(1/r_c - q)`` where ``mu_c`` is
+    close to linear; one region-3 integration then gives ``T_ext``.
+    """
+    L = 1.0 / rc
+    W1_top = mat.derivs(L, L)[0]
+
+    def mu_of(u, idx):
+        _, N = sh.region2_batch(mat, L[idx] - np.exp(u), L[idx], rtol)
+        return capstan_mu_c(W1_top[idx], N)
+
+    u_hi = np.log(L - 1.0)
+    mu_rest = np.full_like(rc, np.nan)
+    top_ok = np.flatnonzero(mat.top_within_limit(rc))  # beyond a material's limit: no pocket
+    if top_ok.size:
+        mu_rest[top_ok] = mu_of(u_hi[top_ok], top_ok)
+    holds = mu_rest <= mu
+    # bracket: mu_c ~ -(u)/pi + c near the corner, so step u down until mu_c > mu_s
+    u_lo = u_hi - 5.0
+    f_lo = np.full_like(rc, np.nan)
+    h0 = np.flatnonzero(holds)
+    if h0.size:
+        f_lo[h0] = mu_of(u_lo[h0], h0) - mu[h0]
+    for _ in range(60):
+        need = holds & ~(f_lo > 0)
+        if not need.any():
+            break
+        u_lo[need] -= 5.0
+        f_lo[need] = mu_of(u_lo[need], np.flatnonzero(need)) - mu[need]
+    todo = holds & (mu_rest - mu < 0)
+
+    def F(u, idx):
+        return mu_of(u, idx) - mu[idx]
+
+    def converged(idx, u, fu, a, b):
+        return (np.abs(fu) <= 1e-3 * rtol * mu[idx]) | (np.abs(b - a) <= 1e-3 * rtol)
+
+    lo, hi = np.where(todo, u_lo, 0.0), np.where(todo, u_hi, 1.0)
+    flo, fhi = np.where(todo, f_lo, 1.0), np.where(todo, mu_rest - mu, -1.0)
+    u = u_hi.copy()
+    if todo.any():
+        t = np.flatnonzero(todo)
+        u[t] = illinois(
+            lambda x, i: F(x, t[i]),
+            lo[t],
+            hi[t],
+            flo[t],
+            fhi[t],
+            lambda i, x, f, a, b: converged(t[i], x, f, a, b),
+            80,
+        )
+    q = np.where(holds, L - np.exp(u), np.nan)
+    T = np.full_like(rc, np.nan)
+    r_h = np.full_like(rc, np.nan)
+    if holds.any():
+        h = np.flatnonzero(holds)
+        tau, _ = sh.region2_batch(mat, q[h], L[h], rtol)
+        r_h[h] = rc[h] * np.exp(tau)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            a_m, b_m = sh.region3_batch(mat, q[h], np.log(r_m / r_h[h]), rtol)
+            T[h] = np.where(r_h[h] < r_m, mat.T_radial(a_m, b_m), np.nan)
+    return dict(r_c=rc, mu_s=mu, T_release=T, mu_rest=mu_rest, holds=holds, r_h=r_h, R_h=q * r_h)
+
+
+def rim_radius_batch(mat, rh, Rh, r_m, rtol):
+    """Deformed radius ``R(r_m)`` of the held edge for holes ``(r_h, R_h)`` (region 3)."""
+    _, b = sh.region3_batch(mat, Rh / rh, np.log(r_m / rh), rtol)
+    return b * r_m
+
+
+def fold_family(mat, r_c, r_m, n, rtol):
+    """States at fixed ``r_c`` from rest (``q = 1``) to the fold's end (``q -> 1/r_c``).
+
+    Parametrised by ``q`` (geometrically crowded towards ``1/r_c``, where
+    ``T_ext -> T_max``): one batch integration of each region, no root finding.
+    Returns ``dict(r_h, R_h, mu_c, T_ext, valid)`` ordered by ``r_h``.
+    """
+    L = 1.0 / r_c
+    u = np.geomspace(1e-6, 1.0, n)
+    q = L - (L - 1.0) * u
+    q[-1] = 1.0
+    Ls = np.full(n, L)
+    tau, N = sh.region2_batch(mat, q, Ls, rtol)
+    r_h = r_c * np.exp(tau)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a_m, b_m = sh.region3_batch(mat, q, np.log(r_m / r_h), rtol)
+        T = mat.T_radial(a_m, b_m)
+    T[-1] = 0.0
+    mu = capstan_mu_c(np.full(n, mat.W1(L, L)), N)
+    valid = np.isfinite(mu) & (N > 0) & (r_h < r_m) & np.isfinite(T)
+    order = np.argsort(r_h)
+    return {
+        "r_h": r_h[order],
+        "R_h": (q * r_h)[order],
+        "mu_c": mu[order],
+        "T_ext": T[order],
+        "valid": valid[order],
+    }

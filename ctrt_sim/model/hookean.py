@@ -1,0 +1,120 @@
+"""Closed-form Hookean solution (paper Sect. 2.1, Table 1, Eqs. 8-18).
+
+Lengths in coin radii, tensions in T0 = 4 G h0. Region 2 (``s = -1``):
+``R2 = A2 r + B2/r - (3/2) r ln r`` with ``R2(r_c) = 1`` and zero radial
+tension at the hole, ``2 l1 + l2 = 3``; region 3 (``s = +1``):
+``R3 = A3 r + B3/r`` with ``T_r(r_h) = 0`` and ``T_r(r_m) = T_ext``.
+
+The bottom tension is derived here from the region-2 solution (the paper's
+Eq. 15 is misprinted: a sign and a factor r_c); it reproduces Eq. (18):
+``T_bottom = (3/2) (r_h^2 - r_c^2 - r_c r_h^2 ln(r_h^2/r_c^2)) / (3 r_c^2 + r_h^2)``.
+All functions are pure and take plain floats.
+"""
+
+from __future__ import annotations
+
+import math
+
+from . import capstan
+from ._roots import brent
+
+
+def region2_coeffs(r_c: float, r_h: float) -> tuple[float, float]:
+    """``(A2, B2)`` of Eq. (8) in region 2 for given ``(r_c, r_h)``."""
+    x = math.log(r_h * r_h / (r_c * r_c))
+    B2 = r_c * r_h * r_h * (1.0 - 0.75 * r_c * x) / (3.0 * r_c * r_c + r_h * r_h)
+    A2 = 3.0 * B2 / (r_h * r_h) + 1.5 * math.log(r_h)
+    return A2, B2
+
+
+def hole_radius(r_c: float, r_h: float) -> float:
+    """Deformed hole radius ``R_h = R2(r_h)``."""
+    A2, B2 = region2_coeffs(r_c, r_h)
+    return A2 * r_h + B2 / r_h - 1.5 * r_h * math.log(r_h)
+
+
+def region3_coeffs(r_h: float, R_h: float) -> tuple[float, float]:
+    """``(A3, B3)`` in region 3 from ``R3(r_h) = R_h`` and ``T_r(r_h) = 0``."""
+    A3 = (R_h + 3.0 * r_h) / (4.0 * r_h)
+    return A3, 3.0 * r_h * r_h * (A3 - 1.0)
+
+
+def T_top(r_c: float) -> float:
+    """Eq. (14): radial tension on top of the coin, ``(3/2)(1 - r_c)``."""
+    return 1.5 * (1.0 - r_c)
+
+
+def T_bottom(r_c: float, r_h: float) -> float:
+    """Radial tension under the coin edge, ``|T_r(r_c+)|`` (derived; see module doc)."""
+    x = math.log(r_h * r_h / (r_c * r_c))
+    return 1.5 * (r_h * r_h - r_c * r_c - r_c * r_h * r_h * x) / (3.0 * r_c * r_c + r_h * r_h)
+
+
+def mu_c(r_c: float, r_h: float) -> float:
+    """Eq. (18): critical friction coefficient ``(1/pi) ln(T_top/T_bottom)``."""
+    return capstan.mu_c(T_top(r_c), T_bottom(r_c, r_h))
+
+
+def T_ext(r_c: float, r_h: float, r_m: float = 1.2) -> float:
+    """Edge tension ``T_r(r_m)`` of the state with hole at ``r_h`` (Eq. 9 in region 3)."""
+    A3, B3 = region3_coeffs(r_h, hole_radius(r_c, r_h))
+    R_m = A3 * r_m + B3 / r_m
+    return 0.5 * (r_m / R_m) * (3.0 * A3 - B3 / (r_m * r_m) - 3.0)
+
+
+def T_max(r_c: float, r_m: float = 1.2) -> float:
+    """Largest edge tension a fold can carry: ``T_ext`` as ``r_h -> r_c`` (``R_h -> 1``)."""
+    A3 = (1.0 + 3.0 * r_c) / (4.0 * r_c)
+    B3 = 3.0 * r_c * r_c * (A3 - 1.0)
+    R_m = A3 * r_m + B3 / r_m
+    return 0.5 * (r_m / R_m) * (3.0 * A3 - B3 / (r_m * r_m) - 3.0)
+
+
+def rest_hole(r_c: float) -> float:
+    """``r_h`` at ``T_ext = 0``: the root of ``R_h(r_c, r_h) = r_h`` in ``(r_c, 1)``."""
+    return brent(
+        lambda rh: hole_radius(r_c, rh) - rh, r_c * (1 + 1e-15), 1.0, xtol=1e-15, what="rest hole"
+    )
+
+
+def min_fold_slope(r_c: float, r_h: float) -> float:
+    """Smallest ``-R'`` over region 2 (must be > 0 for a realizable fold, Sect. 2.1.3).
+
+    ``-R2'(r) = -A2 + B2/r^2 + (3/2) ln r + 3/2`` has its one stationary point at
+    ``r^2 = 4 B2 / 3``; the minimum is at an end or there.
+    """
+    A2, B2 = region2_coeffs(r_c, r_h)
+
+    def l1(r):
+        return -A2 + B2 / (r * r) + 1.5 * math.log(r) + 1.5
+
+    cands = [l1(r_c), l1(r_h)]
+    if B2 > 0:
+        rs = math.sqrt(4.0 * B2 / 3.0)
+        if r_c < rs < r_h:
+            cands.append(l1(rs))
+    return min(cands)
+
+
+def profile(r_c: float, r_h: float, r_m: float, n: int):
+    """``(r, l1, l2, region)`` on ``n`` points per region (Table 1)."""
+    import numpy as np
+
+    A2, B2 = region2_coeffs(r_c, r_h)
+    R_h = hole_radius(r_c, r_h)
+    A3, B3 = region3_coeffs(r_h, R_h)
+    r1 = np.linspace(0.0, r_c, n)
+    r2 = np.linspace(r_c, r_h, n)
+    r3 = np.linspace(r_h, r_m, n)
+    R1 = r1 / r_c
+    R2 = A2 * r2 + B2 / r2 - 1.5 * r2 * np.log(r2)
+    R3 = A3 * r3 + B3 / r3
+    l1 = np.concatenate(
+        [np.full(n, 1.0 / r_c), -(A2 - B2 / r2**2 - 1.5 * np.log(r2) - 1.5), A3 - B3 / r3**2]
+    )
+    r = np.concatenate([r1, r2, r3])
+    R = np.concatenate([R1, R2, R3])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        l2 = np.where(r > 0, R / np.where(r > 0, r, 1.0), 1.0 / r_c)
+    region = np.repeat([1, 2, 3], n)
+    return r, l1, l2, region

@@ -1,0 +1,164 @@
+"""The timeline of one run: ``T_ext``, ``r_c`` and ``mu_c`` against time, events marked,
+and the slip itself (``mu_c`` against ``r_c``) beside them.
+
+:func:`timeline_data` turns a :class:`~ctrt_sim.sim.result.Result` into plain arrays;
+:func:`build_timeline` draws them (Agg, no pyplot). Units: s, T0, coin radii.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._mpl import caption, figure
+
+EVENT_COLOR = {
+    "slip_start": "tab:red",
+    "ejection": "black",
+    "restick": "tab:green",
+    "back_slip": "tab:brown",
+}
+
+
+def timeline_data(res) -> dict:
+    """A run as arrays: ``dict(name, material, r_c0, mu_s, mu_k, t, T_ext, r_c, mu_c, phase,
+    events, push_t, push_T, stop_reason, source)``. ``mu_c`` is ``nan`` after ejection."""
+    sc, rows = res.scene, res.rows
+
+    def col(k):
+        return np.array([np.nan if r[k] is None else r[k] for r in rows], dtype=float)
+
+    bp = sc.push.breakpoints()
+    return dict(
+        name=sc.name,
+        material=repr(sc.material),
+        r_c0=sc.r_c,
+        mu_s=sc.mu_s,
+        mu_k=sc.mu_k,
+        t=col("t_s"),
+        T_ext=col("T_ext_T0"),
+        r_c=col("r_c"),
+        mu_c=col("mu_c"),
+        phase=np.array([r["phase"] for r in rows]),
+        events=[e.as_dict() for e in res.events],
+        push_t=np.array(bp),
+        push_T=np.array([sc.push.T_ext(t) for t in bp]),
+        stop_reason=res.stop_reason,
+        source=sc.path or sc.name,
+    )
+
+
+def _mu_lines(d):
+    return dict(
+        s=dict(y=d["mu_s"], color="tab:red", ls="--", lw=1.2, label=rf"$\mu_s = {d['mu_s']:g}$"),
+        k=dict(y=d["mu_k"], color="tab:orange", ls="-.", lw=1.2, label=rf"$\mu_k = {d['mu_k']:g}$"),
+    )
+
+
+def _series(aT, ar, am, d):
+    t = d["t"]
+    aT.plot(d["push_t"], d["push_T"], ":", color="0.5", lw=1.2, label="push as scheduled")
+    aT.plot(t, d["T_ext"], color="tab:blue", lw=1.8, label="simulated")
+    aT.set_ylabel(r"$T_{ext}/T_0$ (edge tension)")
+    live = np.isfinite(d["r_c"])
+    ar.plot(t[live], d["r_c"][live], color="tab:purple", lw=1.8, label=r"$r_c$")
+    ar.set_ylabel(r"$r_c$ (material radius at coin edge)")
+    fin = np.isfinite(d["mu_c"])
+    am.plot(t[fin], d["mu_c"][fin], color="tab:green", lw=1.8, label=r"$\mu_c$ (required)")
+    for kw in _mu_lines(d).values():
+        am.axhline(**kw)
+    am.set(ylim=(0, 2.2 * d["mu_s"]), ylabel=r"$\mu_c$ (critical friction)", xlabel=r"$t$ (s)")
+
+
+def _events(aT, ar, am, d, t_end):
+    ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
+    for i, ev in enumerate(d["events"]):
+        c = EVENT_COLOR.get(ev["kind"], "0.3")
+        for ax in (aT, ar, am):
+            ax.axvline(ev["t"], color=c, lw=1.0, ls=(0, (4, 2 + 2 * i)), alpha=0.8)
+        side = "right" if i % 2 == 0 else "left"
+        ar.text(
+            ev["t"] + (-0.01 if side == "right" else 0.01) * t_end,
+            0.95 - 0.3 * (i // 2),
+            f"{ev['kind'].replace('_', ' ')}\nt = {ev['t']:.4f} s\n"
+            + rf"$T_{{ext}}$ = {ev['T_ext']:.4f} $T_0$"
+            + f"\n$r_c$ = {ev['r_c']:.4f}",
+            transform=ar.get_xaxis_transform(),
+            ha=side,
+            va="top",
+            fontsize=7.5,
+            color=c,
+        )
+    for ax in (aT, ar, am):
+        if ej:
+            ax.axvspan(ej[0]["t"], t_end, color="0.85", alpha=0.5, lw=0)
+        ax.grid(alpha=0.3)
+        ax.set_xlim(0, t_end)
+        ax.legend(fontsize=7.5, loc="upper left")
+    if ej:
+        ar.text(
+            0.5 * (ej[0]["t"] + t_end),
+            0.35,
+            "coin ejected:\nno pocket",
+            transform=ar.get_xaxis_transform(),
+            ha="center",
+            fontsize=8,
+            color="0.35",
+        )
+
+
+def _slip_panel(ac, d):
+    """The slip itself: ``mu_c`` against ``r_c`` while the rubber slides round the edge."""
+    slip = (d["phase"] == "slip") & np.isfinite(d["mu_c"])
+    if not slip.any():
+        ac.axis("off")
+        ac.text(0.5, 0.5, "no slip in this push", ha="center", transform=ac.transAxes)
+        return
+    ac.plot(
+        d["r_c"][slip],
+        d["mu_c"][slip],
+        ".-",
+        color="tab:green",
+        lw=1.4,
+        ms=3,
+        label=r"$\mu_c$ during slip",
+    )
+    for kw in _mu_lines(d).values():
+        ac.axhline(**kw)
+    ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
+    if ej:
+        ac.axvline(
+            ej[0]["r_c"],
+            color="black",
+            lw=1.0,
+            ls=(0, (4, 2)),
+            label=r"ejection: $T_{ext} = T_{max}(r_c)$",
+        )
+    frozen = np.ptp(d["t"][slip]) < 1e-9
+    sub = f"\n(quasi-static, at frozen $T_{{ext}}$ = {d['T_ext'][slip][0]:.4f} $T_0$)"
+    ac.set_title("the slip cascade" + (sub if frozen else ""), fontsize=10)
+    ac.set(
+        xlabel=r"$r_c$ (material radius at coin edge)",
+        ylabel=r"$\mu_c$",
+        ylim=(0, 1.08 * np.nanmax(d["mu_c"][slip])),
+    )
+    ac.legend(fontsize=7.5, loc="upper left")
+    ac.grid(alpha=0.3)
+
+
+def build_timeline(d, note: str | None = None):
+    """The timeline figure of :func:`timeline_data`; ``note`` is the caption."""
+    fig = figure(size=(12, 7.6))[0]
+    fig.clear()
+    axd = fig.subplot_mosaic([["T", "casc"], ["rc", "casc"], ["mu", "casc"]], width_ratios=(2.1, 1))
+    aT, ar, am, ac = axd["T"], axd["rc"], axd["mu"], axd["casc"]
+    ar.sharex(aT)
+    am.sharex(aT)
+    for ax in (aT, ar):
+        ax.tick_params(labelbottom=False)
+    t_end = max(float(d["push_t"][-1]), float(np.nanmax(d["t"])))
+    _series(aT, ar, am, d)
+    _events(aT, ar, am, d, t_end)
+    _slip_panel(ac, d)
+    fig.suptitle(f"Simulated push: {d['name']} ({d['material']}, $r_c$ = {d['r_c0']:g} at rest)")
+    caption(fig, note or f"simulated push of {d['source']}; outcome: {d['stop_reason']}")
+    return fig

@@ -1,0 +1,230 @@
+"""What a scene file may contain, and the checks of single values.
+
+A scene is plain TOML data (read with the standard ``tomllib``; never
+executable). Every problem is one line ``key.path = value: what is allowed``;
+:class:`Problems` collects them so that a file with several mistakes is
+reported at once.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+from .._checks import RTOL_RANGE, fmt, suggest
+from ..errors import SceneError
+
+MAX_OUTPUT_STEPS = 200_000
+MAX_PUSH_STEPS = 1_000
+
+# table -> key -> (kind, required, check). kind: "num", "int", "str", "steps".
+SCHEMA: dict[str, dict[str, tuple]] = {
+    "scene": {"name": ("str", False, None), "description": ("str", False, None)},
+    "sheet": {"r_c": ("num", True, ("open", 0.0, 1.0)), "r_m": ("num", False, ("gt", 0.0))},
+    "material": {
+        "model": ("str", False, None),
+        "C01_over_C10": ("num", False, ("ge", 0.0)),
+        "J_m": ("num", False, ("gt", 0.0)),
+    },
+    "friction": {"static": ("num", True, ("ge", 0.0)), "kinetic": ("num", False, ("ge", 0.0))},
+    "slip": {"drag": ("num", True, ("gt", 0.0))},
+    "push": {
+        "dt": ("num", True, ("gt", 0.0)),
+        "steps": ("steps", True, None),
+        "start": ("num", False, ("ge", 0.0)),
+    },
+    "units": {
+        "coin_radius_mm": ("num", True, ("gt", 0.0)),
+        "coin_thickness_mm": ("num", False, ("gt", 0.0)),
+        "shear_modulus_MPa": ("num", True, ("gt", 0.0)),
+        "thickness_mm": ("num", True, ("gt", 0.0)),
+    },
+    "output": {
+        "animation": ("str", False, None),
+        "fps": ("int", False, ("range", 1, 120)),
+        "csv": ("str", False, None),
+    },
+    "solver": {"rtol": ("num", False, ("range", *RTOL_RANGE))},
+}
+REQUIRED_TABLES = ("sheet", "friction", "push")
+MODEL_PARAMS = {"mooney-rivlin": ("C01_over_C10",), "gent": ("J_m",)}
+STEP_KEYS = ("ramp_to", "duration", "hold")
+
+
+class Problems:
+    """One-line problems found in a file, each with the key it is about."""
+
+    def __init__(self):
+        self.items: list[tuple[str, str]] = []
+
+    def add(self, key: str | None, text: str) -> None:
+        self.items.append((key, text))
+
+    def append(self, text: str) -> None:
+        """A problem whose text names its key itself (sweep files)."""
+        self.items.append((None, text))
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+    def raise_if_any(self, source: str) -> None:
+        """Raise one :class:`SceneError` naming every problem (joined with ``"; "``)."""
+        if self.items:
+            texts = [t for _, t in self.items]
+            raise SceneError(
+                f"{source}: " + "; ".join(texts),
+                source=source,
+                problems=texts,
+                key=self.items[0][0],
+            )
+
+
+def check_value(key: str, v, kind: str, check, probs: Problems):
+    """``v`` if it is of ``kind`` and passes ``check``, else None (problem added)."""
+    if kind in ("num", "int"):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            probs.add(key, f"{key} = {fmt(v)}: must be a number")
+            return None
+        if kind == "int" and not isinstance(v, int):
+            probs.add(key, f"{key} = {fmt(v)}: must be a whole number")
+            return None
+        if not math.isfinite(v):
+            probs.add(key, f"{key} = {fmt(v)}: must be finite")
+            return None
+        if check:
+            op, *lim = check
+            ok = {
+                "open": lambda: lim[0] < v < lim[1],
+                "gt": lambda: v > lim[0],
+                "ge": lambda: v >= lim[0],
+                "range": lambda: lim[0] <= v <= lim[1],
+            }[op]()
+            if not ok:
+                if op == "open":
+                    what = f"must be in ({lim[0]:g}, {lim[1]:g})"
+                elif op == "range":
+                    what = f"must be in [{lim[0]:g}, {lim[1]:g}]"
+                else:
+                    what = f"must be {'>' if op == 'gt' else '>='} {lim[0]:g}"
+                probs.add(key, f"{key} = {fmt(v)}: {what}")
+                return None
+        return v
+    if kind == "str" and not isinstance(v, str):
+        probs.add(key, f"{key} = {fmt(v)}: must be a string")
+        return None
+    return v
+
+
+def _check_step(i: int, st, probs: Problems) -> bool:
+    p = f"push.steps[{i}]"
+    if not isinstance(st, dict):
+        probs.add(p, f"{p} = {fmt(st)}: must be a table like {{ ramp_to = 0.1, duration = 1.0 }}")
+        return False
+    n0 = len(probs)
+    for k in st:
+        if k not in STEP_KEYS:
+            probs.add(
+                f"{p}.{k}",
+                f"{p}.{k}: unknown key{suggest(k, STEP_KEYS)}; "
+                "a step has ramp_to + duration, or hold",
+            )
+    if "hold" in st:
+        if "ramp_to" in st or "duration" in st:
+            probs.add(p, f"{p}: a step is either a ramp (ramp_to, duration) or a hold, not both")
+        else:
+            check_value(f"{p}.hold", st["hold"], "num", ("gt", 0.0), probs)
+    elif "ramp_to" in st or "duration" in st:
+        for k, chk in (("ramp_to", ("ge", 0.0)), ("duration", ("gt", 0.0))):
+            if k not in st:
+                probs.add(f"{p}.{k}", f"{p}: missing key '{k}' (a ramp needs ramp_to and duration)")
+            else:
+                check_value(f"{p}.{k}", st[k], "num", chk, probs)
+    elif all(k in STEP_KEYS for k in st):
+        probs.add(p, f"{p}: empty step; use {{ ramp_to = T, duration = s }} or {{ hold = s }}")
+    return len(probs) == n0
+
+
+def check_steps(steps, probs: Problems):
+    """The list of push steps if every step is well formed, else None (problems added)."""
+    if not isinstance(steps, list):
+        probs.add(
+            "push.steps",
+            f"push.steps = {fmt(steps)}: must be a list of steps like "
+            "{ ramp_to = 0.1, duration = 1.0 } or { hold = 0.5 }",
+        )
+        return None
+    if not steps:
+        probs.add("push.steps", "push.steps = []: needs at least one step")
+        return None
+    if len(steps) > MAX_PUSH_STEPS:
+        probs.add("push.steps", f"push.steps: {len(steps)} steps, at most {MAX_PUSH_STEPS}")
+        return None
+    ok = [_check_step(i, st, probs) for i, st in enumerate(steps)]
+    return steps if all(ok) else None
+
+
+def check_tables(raw: dict, probs: Problems) -> dict[str, dict]:
+    """Every table and key of a scene against :data:`SCHEMA`; returns the values that pass."""
+    vals: dict[str, dict] = {}
+    for t, body in raw.items():
+        if t not in SCHEMA:
+            probs.add(
+                f"[{t}]", f"[{t}]: unknown table{suggest(t, SCHEMA)}; allowed: {', '.join(SCHEMA)}"
+            )
+            continue
+        if not isinstance(body, dict):
+            probs.add(t, f"{t} = {fmt(body)}: must be a table [{t}]")
+            continue
+        vals[t] = {}
+        for k, v in body.items():
+            if k not in SCHEMA[t]:
+                probs.add(
+                    f"{t}.{k}",
+                    f"{t}.{k}: unknown key{suggest(k, SCHEMA[t])}; allowed: {', '.join(SCHEMA[t])}",
+                )
+                continue
+            kind, _, check = SCHEMA[t][k]
+            if kind == "steps":
+                got = check_steps(v, probs)
+            else:
+                got = check_value(f"{t}.{k}", v, kind, check, probs)
+            if got is not None:
+                vals[t][k] = got
+        for k, (_, req, _) in SCHEMA[t].items():
+            if req and k not in body:
+                probs.add(f"{t}.{k}", f"{t}.{k}: missing (required in [{t}])")
+    for t in REQUIRED_TABLES:
+        if t not in raw:
+            probs.add(
+                f"[{t}]", f"[{t}]: missing table (a scene needs [sheet], [friction] and [push])"
+            )
+    return vals
+
+
+def read_toml(path, what: str = "scene") -> dict:
+    """Read a TOML file as data; any problem is a one-line :class:`SceneError`."""
+    path = Path(path)
+    if not path.exists():
+        raise SceneError(f"{path}: no such file", source=str(path))
+    if path.is_dir():
+        raise SceneError(f"{path}: is a folder, not a {what} file", source=str(path))
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise SceneError(f"{path}: cannot be read ({e.strerror or e})", source=str(path)) from None
+    if not data.strip():
+        hint = "; a scene needs [sheet], [friction] and [push]" if what == "scene" else ""
+        raise SceneError(f"{path}: the file is empty{hint}", source=str(path))
+    if b"\x00" in data:
+        raise SceneError(f"{path}: is a binary file, not a TOML {what} file", source=str(path))
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise SceneError(
+            f"{path}: is not UTF-8 text, not a TOML {what} file", source=str(path)
+        ) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(f"{path}: not valid TOML: {e}", source=str(path)) from None

@@ -1,0 +1,97 @@
+"""The push protocol: a piecewise-linear edge tension ``T_ext(t)`` built from steps.
+
+A step is ``{ramp_to = T, duration = D}`` (linear from the current value to
+``T`` in T0 units over ``D`` seconds) or ``{hold = D}``. The profile starts at
+``start`` (default 0). Pure data and pure functions: the slip simulator asks
+for values, for the exact time a level is first reached, and for the step
+index at a time.
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One linear piece: ``T_ext`` goes from ``T_start`` at ``t0`` to ``T_end`` at ``t1``.
+
+    Times in s, tensions in T0 units; ``step`` is the index of the scene step
+    this piece comes from.
+    """
+
+    t0: float
+    t1: float
+    T_start: float
+    T_end: float
+    step: int
+
+    def value(self, t: float) -> float:
+        """``T_ext`` at ``t`` (linear between the ends)."""
+        if self.t1 == self.t0:
+            return self.T_end
+        w = (t - self.t0) / (self.t1 - self.t0)
+        return self.T_start + w * (self.T_end - self.T_start)
+
+
+@dataclass(frozen=True)
+class Push:
+    """A push profile; ``segments`` cover ``[0, duration]`` in order."""
+
+    segments: tuple[Segment, ...]
+
+    @classmethod
+    def from_steps(cls, steps, start: float = 0.0) -> Push:
+        """Build from step dicts (already validated: see :mod:`ctrt_sim.sim.scene`)."""
+        t, T = 0.0, float(start)
+        segs = []
+        for i, st in enumerate(steps):
+            if "hold" in st:
+                d = float(st["hold"])
+                segs.append(Segment(t, t + d, T, T, i))
+            else:
+                d, T1 = float(st["duration"]), float(st["ramp_to"])
+                segs.append(Segment(t, t + d, T, T1, i))
+                T = T1
+            t += d
+        return cls(tuple(segs))
+
+    @property
+    def duration(self) -> float:
+        return self.segments[-1].t1
+
+    @property
+    def peak(self) -> float:
+        return max(max(s.T_start, s.T_end) for s in self.segments)
+
+    def _index(self, t: float) -> int:
+        ends = [s.t1 for s in self.segments]
+        return min(bisect.bisect_left(ends, t), len(self.segments) - 1)
+
+    def T_ext(self, t: float) -> float:
+        """Edge tension (T0 units) at time ``t`` (s)."""
+        return self.segments[self._index(t)].value(t)
+
+    def step_at(self, t: float) -> int:
+        """Index of the scene step active at ``t``."""
+        return self.segments[self._index(t)].step
+
+    def first_reach(self, level: float, t_from: float, t_to: float) -> float | None:
+        """Earliest ``t`` in ``[t_from, t_to]`` with ``T_ext(t) >= level``, exactly
+        (linear inversion inside the segment), or ``None``."""
+        if self.T_ext(t_from) >= level:
+            return t_from
+        for s in self.segments[self._index(t_from) :]:
+            if s.t0 > t_to:
+                break
+            a, b = max(s.t0, t_from), min(s.t1, t_to)
+            if b < a:
+                continue
+            Ta, Tb = s.value(a), s.value(b)
+            if Tb >= level > Ta:
+                return a + (level - Ta) / (Tb - Ta) * (b - a)
+        return None
+
+    def breakpoints(self) -> list[float]:
+        return [0.0] + [s.t1 for s in self.segments]

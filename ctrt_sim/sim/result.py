@@ -1,0 +1,133 @@
+"""What a run produces: its events, its time series and its summary.
+
+Units: times in s, tensions in T0 = 4 G h0, lengths in coin radii; with
+``[units]`` also N/m and N. Quantities that do not exist (after ejection there
+is no fold) are ``None`` in a row and an empty cell in the CSV.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import asdict, dataclass, field
+
+from .scene import Scene
+
+COLUMNS = ["t_s", "step", "T_ext_T0", "r_c", "r_h", "R_h", "mu_c", "phase"]
+UNIT_COLUMNS = ["T_ext_N_per_m", "edge_force_N"]
+EVENT_KINDS = ("slip_start", "restick", "ejection", "back_slip")
+
+
+@dataclass(frozen=True)
+class Event:
+    """A stick-slip event.
+
+    Attributes
+    ----------
+    kind : str
+        One of :data:`EVENT_KINDS`.
+    t : float
+        Time (s).
+    T_ext : float
+        Edge tension at that time (T0).
+    r_c : float
+        Material radius on the coin's edge then.
+    note : str
+        Why it happened, in words.
+    """
+
+    kind: str
+    t: float
+    T_ext: float
+    r_c: float
+    note: str = ""
+
+    def as_dict(self) -> dict:
+        """The event as a dict of plain values (for ``summary.json``)."""
+        return asdict(self)
+
+
+@dataclass
+class Result:
+    """Outcome of :func:`ctrt_sim.simulate`.
+
+    Attributes
+    ----------
+    scene : Scene
+        What was run.
+    events : list of Event
+        In time order.
+    rows : list of dict
+        One per output step or cascade sub-state, keys :data:`COLUMNS` (plus
+        :data:`UNIT_COLUMNS` with ``[units]``); ``phase`` is ``stick``, ``slip``
+        or ``ejected``; quantities undefined after ejection are ``None``.
+    stop_reason : str
+        Why the run ended.
+    error : str or None
+        The message of a failed solve (the run stopped there).
+    """
+
+    scene: Scene
+    events: list[Event] = field(default_factory=list)
+    rows: list[dict] = field(default_factory=list)
+    stop_reason: str = "end of push"
+    error: str | None = None
+
+    @property
+    def ejected(self) -> bool:
+        """Whether the coin was ejected."""
+        return any(e.kind == "ejection" for e in self.events)
+
+    def first(self, kind: str) -> Event | None:
+        """The first event of ``kind``, or None."""
+        return next((e for e in self.events if e.kind == kind), None)
+
+    @property
+    def columns(self) -> list[str]:
+        """The CSV columns of this run."""
+        return COLUMNS + (UNIT_COLUMNS if self.scene.units else [])
+
+    def summary(self) -> dict:
+        """The ``summary.json`` content; the same scene gives the same dict."""
+        sc = self.scene
+
+        def ev(e):
+            return None if e is None else {"t": e.t, "T_ext": e.T_ext, "r_c": e.r_c}
+
+        out = {
+            "scene": sc.name,
+            "material": repr(sc.material),
+            "r_c": sc.r_c,
+            "r_m": sc.r_m,
+            "mu_s": sc.mu_s,
+            "mu_k": sc.mu_k,
+            "slip_model": "rate-dependent" if sc.drag else "quasi-static",
+            "drag": sc.drag,
+            "ejected": self.ejected,
+            "release": ev(self.first("slip_start")),
+            "ejection": ev(self.first("ejection")),
+            "events": [e.as_dict() for e in self.events],
+            "stop_reason": self.stop_reason,
+            "error": self.error,
+            "n_rows": len(self.rows),
+        }
+        if sc.units:
+            T0 = sc.units.T0_N_per_m
+            rel = self.first("slip_start")
+            out["units"] = {
+                "T0_N_per_m": T0,
+                "release_T_ext_N_per_m": None if rel is None else rel.T_ext * T0,
+            }
+        return out
+
+    def to_csv(self, path) -> None:
+        """Write the time series; empty cells where a quantity is undefined."""
+        cols = self.columns
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(cols)
+            for r in self.rows:
+                w.writerow(["" if r.get(c) is None else _cell(r.get(c)) for c in cols])
+
+
+def _cell(v):
+    return repr(v) if isinstance(v, float) else v

@@ -1,0 +1,265 @@
+"""Scene files: plain TOML data (read with ``tomllib``), validated fully before a run.
+
+Every problem is reported as ``FILE: key.path = value: what is allowed`` on one
+line (several problems are joined with ``; ``), unknown keys with a
+did-you-mean suggestion. An effect is asked for by its table being present:
+``[slip]`` (rate-dependent slip), ``[units]`` (physical units), ``[output]``
+(animation); nothing else is computed. The shipped scenes in ``scenarios/``
+are examples.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .._checks import R_M_DEFAULT, fmt, suggest
+from ..errors import CtrtError, SceneError
+from ..model import capstan
+from ..model.equilibrium import equilibrium
+from ..model.materials import MATERIALS, Material, get_material
+from ._schema import MAX_OUTPUT_STEPS, MODEL_PARAMS, Problems, check_tables, read_toml
+from .push import Push
+
+DEFAULT_RTOL = 1e-8
+DEFAULT_FPS = 20
+DEFAULT_CSV = "timeseries.csv"
+
+
+@dataclass(frozen=True)
+class Units:
+    """Physical scales: lengths in mm, modulus in MPa; ``T0 = 4 G h0`` in N/m."""
+
+    coin_radius_mm: float
+    shear_modulus_MPa: float
+    thickness_mm: float
+    coin_thickness_mm: float | None = None
+
+    @property
+    def T0_N_per_m(self) -> float:
+        """The tension unit ``T0 = 4 G h0`` in N/m."""
+        return capstan.T0_N_per_m(self.shear_modulus_MPa, self.thickness_mm)
+
+
+@dataclass(frozen=True)
+class Output:
+    """What a run writes besides ``summary.json``: the CSV name and an animation."""
+
+    animation: str | None = None
+    fps: int = DEFAULT_FPS
+    csv: str = DEFAULT_CSV
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene.
+
+    Attributes
+    ----------
+    name : str
+        The scene's name (default: the file name).
+    r_c, r_m : float
+        Material radii of the coin's edge and of the held edge (coin radii).
+    material : Material
+        The sheet's strain energy.
+    mu_s, mu_k : float
+        Static and kinetic friction (``mu_k = mu_s`` without ``friction.kinetic``).
+    push : Push
+        The edge tension ``T_ext(t)`` (T0, s).
+    dt : float
+        Output step (s).
+    drag : float or None
+        ``eta`` of the rate-dependent slip (T0 s per unit r_c); None: quasi-static.
+    units : Units or None
+        Physical scales, with ``[units]``.
+    output : Output or None
+        Extra outputs, with ``[output]``.
+    rtol : float
+        Tolerance of every equilibrium solve.
+    path : str or None
+        The file it came from.
+    """
+
+    name: str
+    r_c: float
+    r_m: float
+    material: Material
+    mu_s: float
+    mu_k: float
+    push: Push
+    dt: float
+    drag: float | None = None
+    units: Units | None = None
+    output: Output | None = None
+    rtol: float = DEFAULT_RTOL
+    path: str | None = None
+    raw: dict = field(default_factory=dict, repr=False, compare=False)
+
+
+def load_scene(path) -> Scene:
+    """Read and validate a scene file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A TOML scene file.
+
+    Returns
+    -------
+    Scene
+
+    Raises
+    ------
+    SceneError
+        One line naming the file, every key at fault and what is allowed.
+    """
+    path = Path(path)
+    return scene_from_dict(read_toml(path), source=str(path))
+
+
+def _material(vals, probs):
+    mat_t = vals.get("material", {})
+    model = mat_t.get("model", "neo-hookean")
+    if model not in MATERIALS:
+        probs.add(
+            "material.model",
+            f"material.model = {fmt(model)}: must be one of {', '.join(MATERIALS)}"
+            f"{suggest(model, MATERIALS)}",
+        )
+        return None
+    params = {k: v for k, v in mat_t.items() if k != "model"}
+    bad = [k for k in params if k not in MODEL_PARAMS.get(model, ())]
+    for k in bad:
+        probs.add(f"material.{k}", f"material.{k}: not a parameter of model '{model}'")
+    return None if bad else get_material(model, **params)
+
+
+def _friction(vals, probs):
+    fr = vals.get("friction", {})
+    mu_s = fr.get("static")
+    mu_k = fr.get("kinetic", mu_s)
+    if mu_s is not None and mu_k is not None and mu_k > mu_s:
+        probs.add(
+            "friction.kinetic",
+            f"friction.kinetic = {mu_k!r}: must be <= friction.static = {mu_s!r}",
+        )
+    return mu_s, mu_k
+
+
+def _sheet(vals, probs):
+    sheet = vals.get("sheet", {})
+    r_c, r_m = sheet.get("r_c"), sheet.get("r_m", R_M_DEFAULT)
+    if r_c is not None and r_m is not None and r_m <= r_c:
+        probs.add("sheet.r_m", f"sheet.r_m = {r_m!r}: must be > sheet.r_c = {r_c!r}")
+    return r_c, r_m
+
+
+def _push(vals, probs):
+    pu = vals.get("push", {})
+    if "steps" not in pu:
+        return None
+    push = Push.from_steps(pu["steps"], pu.get("start", 0.0))
+    if "dt" in pu and push.duration / pu["dt"] > MAX_OUTPUT_STEPS:
+        probs.add(
+            "push.dt",
+            f"push.dt = {pu['dt']!r}: gives {push.duration / pu['dt']:.3g} output "
+            f"steps over {push.duration:g} s; at most {MAX_OUTPUT_STEPS}",
+        )
+    return push
+
+
+def _output(vals, probs):
+    out = vals.get("output")
+    if out is None:
+        return None
+    anim = out.get("animation")
+    if anim is not None:
+        if Path(anim).suffix.lower() not in (".gif", ".mp4"):
+            probs.add(
+                "output.animation", f"output.animation = {fmt(anim)}: must end in .gif or .mp4"
+            )
+        elif Path(anim).is_absolute() or ".." in Path(anim).parts or Path(anim).name != anim:
+            probs.add(
+                "output.animation",
+                f"output.animation = {fmt(anim)}: must be a plain file name "
+                "(it is written inside the output folder)",
+            )
+    csv = out.get("csv", DEFAULT_CSV)
+    if Path(csv).name != csv or not csv.endswith(".csv"):
+        probs.add(
+            "output.csv", f"output.csv = {fmt(csv)}: must be a plain file name ending in .csv"
+        )
+    return Output(anim, out.get("fps", DEFAULT_FPS), csv)
+
+
+def _units(vals):
+    u = vals.get("units")
+    if not u:
+        return None
+    return Units(
+        u["coin_radius_mm"], u["shear_modulus_MPa"], u["thickness_mm"], u.get("coin_thickness_mm")
+    )
+
+
+def _check_holds_a_fold(source, r_c, r_m, material, rtol):
+    """The sheet must hold a fold at rest: rim beyond the hole, top within the limit."""
+    try:
+        equilibrium(r_c, 0.0, material=material, r_m=r_m, rtol=max(rtol, 1e-6))
+    except CtrtError as e:
+        key = "sheet.r_m" if e.key == "r_m" else "sheet.r_c"
+        val = r_m if key == "sheet.r_m" else r_c
+        what = str(e).split(": ", 1)[-1]
+        raise SceneError(
+            f"{source}: {key} = {val!r}: {what}", source=source, problems=[what], key=key
+        ) from None
+
+
+def scene_from_dict(raw: dict, source: str = "<scene>") -> Scene:
+    """Validate a scene given as a dict (what ``tomllib`` returns).
+
+    Parameters
+    ----------
+    raw : dict
+        The scene's tables.
+    source : str
+        Named in messages (the file, or ``"<scene>"``).
+
+    Returns
+    -------
+    Scene
+
+    Raises
+    ------
+    SceneError
+        Every problem at once, one line.
+    """
+    if not isinstance(raw, dict):
+        raise SceneError(f"{source}: a scene must be a TOML document of tables", source=source)
+    probs = Problems()
+    vals = check_tables(raw, probs)
+    material = _material(vals, probs)
+    mu_s, mu_k = _friction(vals, probs)
+    r_c, r_m = _sheet(vals, probs)
+    push = _push(vals, probs)
+    output = _output(vals, probs)
+    probs.raise_if_any(source)
+    rtol = vals.get("solver", {}).get("rtol", DEFAULT_RTOL)
+    _check_holds_a_fold(source, r_c, r_m, material, rtol)
+    name = vals.get("scene", {}).get("name") or Path(source).stem
+    drag = vals["slip"]["drag"] if "slip" in vals else None
+    return Scene(
+        name,
+        r_c,
+        r_m,
+        material,
+        mu_s,
+        mu_k,
+        push,
+        vals["push"]["dt"],
+        drag,
+        _units(vals),
+        output,
+        rtol,
+        source,
+        raw,
+    )

@@ -1,0 +1,166 @@
+"""Rate-dependent slip: an overdamped slip law solved as an index-1 DAE with IDA.
+
+    eta * dr_c/dt = T_top(r_c) - exp(pi mu_k) T_bottom(r_c, q)     (differential)
+    0 = T_ext(r_c, q) - T_push(t)                                   (algebraic)
+
+``q = R_h/r_h`` is the hole's hoop stretch, the algebraic unknown that puts the
+sheet in equilibrium at the current edge tension (tensions in T0, ``eta`` in
+T0 s per unit r_c). Root functions stop the integration at re-stick (the
+driving force falls to zero: ``mu_c = mu_k``) and at ejection (the fold has
+all but vanished: ``1 - q r_c = GAP_EJECT``).
+Imported only by scenes with ``[slip]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import CtrtError, SolverError
+from ..model import capstan
+from ..model import shooting as sh
+from ..model.equilibrium import equilibrium, state_from_q
+from ..model.materials import radial_tension
+
+GAP_EJECT = 1e-4  # 1 - R_h r_c / r_h: the fold is 1e-4 from vanishing
+
+
+@dataclass
+class SlipOutcome:
+    rows: list  # (t, T_ext, r_c, Equilibrium)
+    kind: str  # restick | ejection | end
+    t: float
+    T_ext: float
+    r_c: float
+    note: str
+
+
+class _SlipDAE:
+    """Residual and root functions of the slip DAE in the form IDA wants (filled in place)."""
+
+    SOLVE_FAILURES = (CtrtError, ZeroDivisionError, OverflowError, ValueError)
+
+    def __init__(self, scene, tol):
+        self.mat, self.r_m, self.eta, self.mu_k = scene.material, scene.r_m, scene.drag, scene.mu_k
+        self.push, self.tol = scene.push, tol
+        self.cache = {}
+
+    def forces(self, r_c, q):
+        """``(T_ext, slip force)`` of the state ``(r_c, q)`` (the last one is cached)."""
+        key = (r_c, q)
+        if key not in self.cache:
+            T, _, N_c = sh.T_ext_of(self.mat, q, r_c, self.r_m, self.tol * 0.1)
+            T_bottom = radial_tension(N_c, 1.0 / r_c)
+            F = capstan.slip_force(capstan.top_tension(self.mat, r_c), T_bottom, self.mu_k)
+            self.cache = {key: (T, F)}
+        return self.cache[key]
+
+    def resfn(self, t, y, yp, res):
+        try:
+            T, F = self.forces(y[0], y[1])
+            res[0] = self.eta * yp[0] - F
+            res[1] = T - self.push.T_ext(t)
+        except self.SOLVE_FAILURES:
+            res[0] = res[1] = np.nan
+
+    def eventsfn(self, t, y, yp, events):
+        try:
+            events[0] = self.forces(y[0], y[1])[1]  # re-stick: the driving force reaches 0
+        except self.SOLVE_FAILURES:
+            events[0] = -1.0
+        events[1] = 1.0 - y[1] * y[0] - GAP_EJECT  # ejection: the fold all but gone
+
+
+def _tspan(t_on, t_out, t_end):
+    tspan = np.array([t_on] + [t for t in t_out if t > t_on] or [t_on])
+    if tspan[-1] < t_end:
+        tspan = np.append(tspan, t_end)
+    if len(tspan) == 2:  # IDA reports internal steps for 2 points: keep an output grid
+        tspan = np.linspace(t_on, tspan[-1], 3)
+    return tspan
+
+
+def rate_slip(scene, t_on: float, r_c0: float, t_out: list[float], kw: dict) -> SlipOutcome:
+    """Integrate the slip from ``t_on`` with output at ``t_out`` (increasing, > t_on).
+
+    Parameters
+    ----------
+    scene : Scene
+        With ``drag`` set.
+    t_on : float
+        Onset time (s).
+    r_c0 : float
+        ``r_c`` at the onset.
+    t_out : list of float
+        Output times (s).
+    kw : dict
+        ``material, r_m, rtol`` for the equilibrium solves.
+
+    Returns
+    -------
+    SlipOutcome
+        Rows up to the end, how the slip ended (re-stick, ejection, end of push), and where.
+
+    Raises
+    ------
+    SolverError
+        IDA failed.
+    """
+    from sksundae.ida import IDA
+
+    push, tol = scene.push, kw["rtol"]
+    dae = _SlipDAE(scene, tol)
+    tspan = _tspan(t_on, t_out, push.duration)
+    if len(tspan) < 2 or tspan[-1] <= t_on:
+        return SlipOutcome([], "end", t_on, push.T_ext(t_on), r_c0, "push ended at onset")
+    q0 = equilibrium(r_c0, push.T_ext(t_on), **kw).q
+    F0 = dae.forces(r_c0, q0)[1]
+    solver = IDA(
+        dae.resfn,
+        algebraic_idx=[1],
+        calc_initcond="yp0",
+        rtol=max(tol, 1e-9),
+        atol=max(tol, 1e-9) * 1e-2,
+        eventsfn=_Events(dae.eventsfn),
+        num_events=2,
+        max_num_steps=20000,
+    )
+    sol = solver.solve(tspan, np.array([r_c0, q0]), np.array([max(F0, 0.0) / scene.drag, 0.0]))
+    if sol.status < 0:
+        raise SolverError(
+            f"rate-dependent slip: IDA failed at t = {sol.t[-1]:.6g} s, r_c = {sol.y[-1, 0]:.6g}:"
+            f" {sol.message}"
+        )
+    return _outcome(sol, push, dict(material=scene.material, r_m=scene.r_m, rtol=tol))
+
+
+class _Events:
+    """IDA's event function: both terminal, both on a falling crossing."""
+
+    terminal = [True, True]
+    direction = [-1, -1]
+
+    def __init__(self, fn):
+        self.fn = fn
+
+    def __call__(self, t, y, yp, events):
+        self.fn(t, y, yp, events)
+
+
+def _outcome(sol, push, kw_state) -> SlipOutcome:
+    rows = []
+    for t, (rc, q) in zip(sol.t[1:], sol.y[1:], strict=True):
+        if sol.status == 2 and t >= sol.t_events[-1]:
+            break
+        rows.append((float(t), push.T_ext(t), float(rc), state_from_q(rc, q, **kw_state)))
+    if sol.status == 2:
+        te = float(sol.t_events[-1])
+        rc, q = (float(v) for v in sol.y_events[-1])
+        if int(np.flatnonzero(sol.i_events[-1])[0]) == 1:
+            note = f"the fold vanished during rate-dependent slip (1 - R_h r_c/r_h = {GAP_EJECT:g})"
+            return SlipOutcome(rows, "ejection", te, push.T_ext(te), rc, note)
+        rows.append((te, push.T_ext(te), rc, state_from_q(rc, q, **kw_state)))
+        return SlipOutcome(rows, "restick", te, push.T_ext(te), rc, "slip arrested (mu_c = mu_k)")
+    rc = float(sol.y[-1, 0])
+    return SlipOutcome(rows, "end", float(sol.t[-1]), push.T_ext(sol.t[-1]), rc, "end of push")

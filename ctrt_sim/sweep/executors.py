@@ -1,0 +1,184 @@
+"""Where the points of a sweep run: a local process pool or an existing Dask cluster.
+
+``local`` runs the points on a ``ProcessPoolExecutor`` (one process per core by
+default) and isolates a point that kills its worker; ``dask`` runs them on a
+``dask.distributed`` cluster, about two points per worker thread in flight.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+from .._version import __version__
+from ..errors import CtrtError
+from .spec import RESULT_COLUMNS
+
+
+def _worker_init():
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+
+
+def _crashed(msg):
+    row = dict.fromkeys(RESULT_COLUMNS)
+    row.update(status="crashed", error=msg)
+    return row
+
+
+def run_local(tasks, workers, run, record):
+    """Run ``tasks`` (list of (key, scene dict, source)) on a process pool.
+
+    At most ``workers`` points are in flight, so when a worker process dies (the pool
+    breaks) the suspects are known: they are re-run one at a time in a fresh pool, and a
+    point that kills its worker alone is recorded as ``crashed``.
+    """
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    methods = mp.get_all_start_methods()
+    ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+    pending = deque(tasks)
+    suspects: set = set()
+
+    def new_pool():
+        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=_worker_init)
+
+    pool = new_pool()
+    running: dict = {}
+    try:
+        while pending or running:
+            isolate = bool(suspects)
+            if isolate and not running:  # suspects first, alone
+                i = next(i for i, t in enumerate(pending) if t[0] in suspects)
+                pending.rotate(-i)
+                task = pending.popleft()
+                running[pool.submit(run, task[1], task[2])] = task
+            while not isolate and pending and len(running) < workers:
+                task = pending.popleft()
+                running[pool.submit(run, task[1], task[2])] = task
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            broken = []
+            for f in done:
+                task = running.pop(f)
+                try:
+                    res = f.result()
+                except BrokenProcessPool:
+                    broken.append(task)
+                    continue
+                except Exception as e:  # pickling problems and the like
+                    res = dict.fromkeys(RESULT_COLUMNS)
+                    res.update(status="error", error=f"{type(e).__name__}: {e}")
+                suspects.discard(task[0])
+                record(task[0], res)
+            if broken:
+                broken += list(running.values())
+                running.clear()
+                pool.shutdown(wait=True, cancel_futures=True)
+                pool = new_pool()
+                if isolate and len(broken) == 1:
+                    suspects.discard(broken[0][0])
+                    record(broken[0][0], _crashed("the worker process died running this point"))
+                else:
+                    suspects.update(t[0] for t in broken)
+                    pending.extendleft(reversed(broken))
+    finally:
+        pool.shutdown(wait=not running, cancel_futures=True)
+
+
+def dask_client(address: str | None):
+    """A ``distributed.Client`` on ``address``, or a one-line :class:`CtrtError` why not."""
+    try:
+        import distributed
+    except ImportError:
+        raise CtrtError(
+            "--executor dask needs the optional 'cluster' extra, which is not installed: "
+            "pip install 'ctrt-sim[cluster]' (or dask[distributed])"
+        ) from None
+    if not address:
+        raise CtrtError(
+            "--executor dask needs --address, the scheduler of a running cluster "
+            "(e.g. tcp://10.0.0.5:8786)"
+        )
+    try:
+        client = distributed.Client(address, timeout="20s", set_as_default=False)
+    except Exception as e:
+        msg = " ".join(str(e).split()) or type(e).__name__
+        raise CtrtError(
+            f"--address {address}: cannot connect to a Dask scheduler ({msg})"
+        ) from None
+    return client
+
+
+def _probe():
+    import ctrt_sim._version  # on the worker: is ctrt-sim installed there, and which one?
+
+    return ctrt_sim._version.__version__
+
+
+def check_workers(client, address) -> list[str]:
+    """Wait for a worker and check each imports ctrt_sim; returns warnings (version skew)."""
+    try:
+        client.wait_for_workers(1, timeout=60)
+    except Exception:
+        client.close()
+        raise CtrtError(f"--address {address}: the cluster has no workers (waited 60 s)") from None
+    got = client.run(_probe, on_error="return")
+    for w, v in got.items():
+        if isinstance(v, BaseException):
+            client.close()
+            raise CtrtError(
+                f"--address {address}: worker {w} cannot import ctrt_sim ({type(v).__name__}: "
+                f"{v}); install ctrt-sim on every worker"
+            )
+    return [
+        f"worker {w} runs ctrt_sim {v}, this is {__version__}"
+        for w, v in got.items()
+        if v != __version__
+    ]
+
+
+def run_dask(tasks, client, limit, run, record):
+    """Run ``tasks`` on a Dask cluster, keeping about two points per worker thread queued."""
+    from distributed import as_completed
+
+    pending = deque(tasks)
+    ac = as_completed(loop=client.loop)
+    meta = {}  # future key -> (point key, future)
+
+    def window():
+        n = sum(client.nthreads().values()) or 1
+        return min(limit, 2 * n) if limit else 2 * n
+
+    def submit():
+        key, scene, source = pending.popleft()
+        f = client.submit(run, scene, source, pure=False)
+        meta[f.key] = (key, f)
+        ac.add(f)
+
+    try:
+        for _ in range(min(window(), len(pending))):
+            submit()
+        for f in ac:
+            key = meta.pop(f.key)[0]
+            try:
+                res = f.result()
+            except Exception as e:  # KilledWorker: it took its worker down, more than once
+                kind = type(e).__name__
+                res = (
+                    _crashed(f"the worker process died running this point ({kind})")
+                    if kind == "KilledWorker"
+                    else {
+                        **dict.fromkeys(RESULT_COLUMNS),
+                        "status": "error",
+                        "error": f"{kind}: {e}",
+                    }
+                )
+            f.release()
+            record(key, res)
+            while pending and len(meta) < window():
+                submit()
+    finally:
+        for _, f in meta.values():  # interrupted: drop what is still queued on the cluster
+            f.cancel()

@@ -1,0 +1,285 @@
+"""The "will the trick work?" map as a picture: one panel per material.
+
+Colour: the edge tension that releases the coin where the pocket holds; grey:
+the pocket cannot hold at rest; hatched: no such sheet (beyond the locking
+stretch) or a release state that is not realizable. matplotlib is imported
+only here.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..model.materials import get_material
+from .map import PAPER_MU_LATEX_AL, PAPER_RC_RANGE, MapResult
+
+_TITLES = {
+    "hookean": "Hookean (paper Eq. 5)",
+    "neo-hookean": "neo-Hookean (paper Eq. 21)",
+    "mooney-rivlin": "Mooney-Rivlin, $C_{{01}}/C_{{10}}$ = {C01_over_C10:g}",
+    "gent": "Gent, $J_m$ = {J_m:g}",
+}
+GREY, ORANGE, DARK, FAILED = "#bdbdbd", "#f6c9a3", "#555555", "#ff4d4d"
+STAR = "#ff2fb0"
+
+
+def _title(model: str, params: dict) -> str:
+    return _TITLES.get(model, model).format(**params)
+
+
+def _levels(res):
+    finite = [d["T_release"] for d in res.data.values() if np.isfinite(d["T_release"]).any()]
+    tmax = max((float(np.nanmax(t)) for t in finite), default=0.1)
+    step = 0.025 if tmax <= 0.3 else 0.05
+    top = step * math.ceil(tmax / step - 1e-9)
+    return np.linspace(0.0, top, int(round(top / step)) * 2 + 1)
+
+
+def _contours(ax, rc, mus, d, levels):
+    T = _fill_for_contours(d["T_release"], d["outcome"])
+    if not (np.isfinite(T).any() and len(rc) > 1 and len(mus) > 1):
+        return None
+    cf = ax.contourf(rc, mus, T, levels=levels, cmap="viridis")
+    cs = ax.contour(rc, mus, T, levels=levels[::2][1:], colors="white", linewidths=0.6)
+    ax.clabel(cs, fmt="%.3g", fontsize=7, inline_spacing=2)
+    return cf
+
+
+def _cannot_hold(ax, rc, mus, d, mat):
+    """Grey below the curve ``mu_s = mu_c(r_c, T_ext = 0)``; the locked strip hatched."""
+    oc = d["outcome"]
+    mu_lo, mu_hi = float(mus.min()), float(mus.max())
+    mu_rest = _column_value(np.where(oc == "beyond_limit", np.nan, d["mu_rest"]))
+    has = np.isfinite(mu_rest)
+    x, y = rc[has], np.clip(mu_rest[has], mu_lo, mu_hi)
+    r_lock = mat.lock_r_c()
+    if r_lock is not None and r_lock > rc.min():  # mu_rest -> infinity at the lock
+        x, y = np.r_[r_lock, x], np.r_[mu_hi, y]
+        ax.axvspan(rc.min(), r_lock, facecolor=DARK, edgecolor="#2b2b2b", hatch="\\\\")
+        ax.text(
+            0.5 * (rc.min() + r_lock),
+            0.5 * (mu_lo + mu_hi),
+            f"no such sheet: stretch $1/r_c$ > {1 / r_lock:.3g}\n"
+            "beyond the locking limit of the rubber",
+            rotation=90,
+            ha="center",
+            va="center",
+            color="white",
+            fontsize=8,
+        )
+    ax.fill_between(x, mu_lo, y, facecolor=GREY, edgecolor="#7a7a7a", hatch="///", lw=0)
+    ax.plot(x, np.where(y > mu_lo, y, np.nan), color="black", lw=1.3)
+
+
+def _paper_marks(ax, rc, mus):
+    """The paper's practical range of stretches and the friction of latex on aluminium."""
+    mu_lo, mu_hi = float(mus.min()), float(mus.max())
+    box = dict(facecolor="white", alpha=0.8, edgecolor="none", pad=1.0)
+    ax.axvspan(*PAPER_RC_RANGE, facecolor="none", edgecolor="#d62728", lw=1.4, ls="--")
+    ax.text(
+        0.5 * sum(PAPER_RC_RANGE),
+        0.975,
+        "paper's range $0.2 < r_c < 0.5$",
+        transform=ax.get_xaxis_transform(),
+        ha="center",
+        va="top",
+        fontsize=8,
+        color="#d62728",
+        bbox=box,
+    )
+    if mu_lo <= PAPER_MU_LATEX_AL <= mu_hi:
+        ax.axhline(PAPER_MU_LATEX_AL, color="#ff7f0e", ls="-.", lw=1.6)
+        ax.text(
+            rc.max() - 0.01 * (rc.max() - rc.min()),
+            PAPER_MU_LATEX_AL + 0.01 * (mu_hi - mu_lo),
+            "latex on aluminium: $\\mu$ up to 1.1",
+            ha="right",
+            va="bottom",
+            fontsize=8,
+            color="#c55a00",
+            bbox=box,
+        )
+
+
+def _axes_labels(ax, k, n, ncol, rc):
+    if k + ncol >= n:
+        ax.set_xlabel("$r_c$: material radius on the coin's edge (coin radii)")
+        ax.tick_params(labelbottom=True)
+    if k % ncol == 0:
+        ax.set_ylabel("static friction of rubber on coin $\\mu_s$")
+    with np.errstate(divide="ignore"):
+        sec = ax.secondary_xaxis("top", functions=(_inv, _inv))
+    sec.set_xticks([t for t in (1.5, 2, 2.5, 3, 4, 5, 7, 10) if rc.min() <= 1 / t <= rc.max()])
+    sec.tick_params(labelsize=8)
+    if k < ncol:
+        sec.set_xlabel("stretch on top of the coin $1/r_c$", fontsize=9)
+
+
+def _panel(ax, res, k, levels, ncol):
+    spec = res.spec
+    rc, mus = np.asarray(spec.r_c), np.asarray(spec.mu_s)
+    model, params = spec.materials[k]
+    label = res.labels[k]
+    d = res.data[label]
+    cf = _contours(ax, rc, mus, d, levels)
+    _mask_fill(ax, rc, mus, d["outcome"] == "not_realizable", ORANGE, "xx")
+    _mask_fill(ax, rc, mus, d["outcome"] == "failed", FAILED, "..")
+    _cannot_hold(ax, rc, mus, d, get_material(model, **params))
+    _paper_marks(ax, rc, mus)
+    title = _title(model, params)
+    if spec.mark is not None:
+        ax.plot(*spec.mark, marker="*", ms=13, mfc=STAR, mec="white", mew=0.8, zorder=5)
+        title += "\n" + _mark_text(res.marks.get(label), spec.T0_N_per_m)
+    ax.set_title(title, fontsize=9.5)
+    ax.set_xlim(rc.min(), rc.max())
+    ax.set_ylim(float(mus.min()), float(mus.max()))
+    _axes_labels(ax, k, len(res.labels), ncol, rc)
+    return cf
+
+
+def _legend(fig, res):
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    spec = res.spec
+    handles = [
+        Patch(facecolor=GREY, edgecolor="#7a7a7a", hatch="///", label="cannot hold at rest"),
+        Line2D([], [], color="black", lw=1.3, label="$\\mu_s = \\mu_c$ at rest"),
+    ]
+    if any((d["outcome"] == "not_realizable").any() for d in res.data.values()):
+        handles.append(
+            Patch(
+                facecolor=ORANGE,
+                hatch="xx",
+                label="holds, but the release state is not realizable "
+                "(Hookean fold with $R' \\geq 0$)",
+            )
+        )
+    if any((d["outcome"] == "failed").any() for d in res.data.values()):
+        handles.append(Patch(facecolor=FAILED, hatch="..", label="solver failed"))
+    if spec.mark is not None:
+        handles.append(
+            Line2D(
+                [],
+                [],
+                marker="*",
+                ls="",
+                ms=12,
+                mfc=STAR,
+                mec="white",
+                label=f"$r_c$ = {spec.mark[0]:g}, $\\mu_s$ = {spec.mark[1]:g}",
+            )
+        )
+    fig.legend(
+        handles=handles, loc="outside lower center", ncol=len(handles), fontsize=8.5, frameon=False
+    )
+
+
+def _suptitle(fig, spec):
+    sub = f"Held edge at material radius $r_m$ = {spec.r_m:g} coin radii"
+    if spec.units:
+        u = spec.units
+        sub += (
+            f";  $G$ = {u['shear_modulus_MPa']:g} MPa, $h_0$ = {u['thickness_mm']:g} mm, "
+            f"coin radius {u['coin_radius_mm']:g} mm; the pull on the held edge (N) is in map.csv"
+        )
+    fig.suptitle(
+        "Will the trick work?   Colour: the pocket holds the coin, and pushing until the edge"
+        " tension reaches the colour releases it.\nGrey: the friction is too low, the rubber"
+        " slips over the coin's edge at once and no pocket forms.\n" + sub + ".",
+        fontsize=10,
+    )
+
+
+def plot_map(res: MapResult, path: Path) -> None:
+    """Filled contours of the release tension, one panel per material, written to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(res.labels)
+    ncol = 1 if n == 1 else 2
+    nrow = math.ceil(n / ncol)
+    fig, axs = plt.subplots(
+        nrow,
+        ncol,
+        figsize=(6.0 * ncol + 1.6, 4.6 * nrow + 1.6),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
+        layout="constrained",
+    )
+    levels = _levels(res)
+    cfs = [_panel(axs[k // ncol][k % ncol], res, k, levels, ncol) for k in range(n)]
+    for k in range(n, nrow * ncol):
+        axs[k // ncol][k % ncol].set_visible(False)
+    cf = next((c for c in cfs if c is not None), None)
+    T0 = res.spec.T0_N_per_m
+    if cf is not None:
+        cb = fig.colorbar(cf, ax=axs, shrink=0.85, pad=0.01, aspect=30)
+        cb.set_label("edge tension that releases the coin, $T_{ext}/T_0$   ($T_0 = 4 G h_0$)")
+        if T0 is not None:
+            sec = cb.ax.secondary_yaxis("left", functions=(lambda t: t * T0, lambda s: s / T0))
+            sec.set_ylabel(f"in N/m  ($T_0$ = {T0:.4g} N/m)", labelpad=2)
+    _legend(fig, res)
+    _suptitle(fig, res.spec)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _inv(x):
+    x = np.asarray(x, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(x > 1e-6, 1.0 / np.maximum(x, 1e-6), 1e6)
+
+
+def _mark_text(m, T0) -> str:
+    if m is None or m["outcome"] != "holds":
+        what = {"cannot_hold": "cannot hold", "beyond_limit": "no such sheet"}
+        return "at the star: " + what.get(m["outcome"] if m else "", "no release state")
+    t = f"at the star: release at {m['T_release']:.3g} $T_0$"
+    if T0 is not None:
+        t += f" = {m['T_release'] * T0:.3g} N/m, edge pull {m['edge_force_N']:.3g} N"
+    return t
+
+
+def _fill_for_contours(T, oc):
+    """``T_release`` ready for contourf: 0 where the pocket cannot hold (it goes to 0 at
+    that boundary), and the nearest value along ``mu_s`` under a hatched region, so that
+    colour and hatching meet without a gap; the hatching is drawn on top."""
+    T = np.where(oc == "cannot_hold", 0.0, T)
+    for j in range(T.shape[1]):
+        col = T[:, j]
+        fin = np.flatnonzero(np.isfinite(col))
+        if fin.size and fin.size < col.size:
+            near = fin[np.abs(np.arange(col.size)[:, None] - fin[None, :]).argmin(axis=1)]
+            keep = (oc[:, j] == "not_realizable") | (oc[:, j] == "failed")
+            T[:, j] = np.where(keep, col[near], col)
+    return T
+
+
+def _column_value(a):
+    """The first finite value in each column (``mu_rest`` depends on ``r_c`` alone)."""
+    fin = np.isfinite(a)
+    first = np.argmax(fin, axis=0)
+    v = a[first, np.arange(a.shape[1])]
+    return np.where(fin.any(axis=0), v, np.nan)
+
+
+def _mask_fill(ax, rc, mus, mask, color, hatch):
+    if not mask.any() or min(mask.shape) < 2:
+        return
+    from matplotlib.colors import ListedColormap
+
+    ax.contourf(
+        rc,
+        mus,
+        mask.astype(float),
+        levels=[0.5, 1.5],
+        cmap=ListedColormap([color]),
+        hatches=[hatch],
+    )

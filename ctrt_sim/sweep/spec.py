@@ -1,0 +1,427 @@
+"""Parameter sweeps over a base scene, on every local core or on a Dask cluster, and the
+"will the trick work?" map (:mod:`ctrt_sim.sweep.map`).
+
+A sweep file is plain TOML data, validated fully before anything runs or is written::
+
+    [sweep]
+    name = "quarter: stretch x friction"   # optional (default: the file name)
+    base = "classic_quarter.toml"          # the base scene, relative to this file
+    description = "..."                    # optional
+
+    [grid]                                 # every combination of these values is one point
+    "sheet.r_c" = { from = 0.2, to = 0.5, num = 4 }      # num evenly spaced values
+    "friction.static" = [0.6, 0.8, 1.1]                   # or a list
+    "slip.drag" = { from = 0.01, to = 1.0, num = 5, scale = "log" }
+    "material.model" = ["neo-hookean", "gent"]
+    "push.steps[0].ramp_to" = 0.3                         # a single value: set for every point
+    "push.speed" = [0.5, 1, 2]          # the whole push runs this many times faster
+
+    [units]        # optional: physical units for every point (replaces the base's) and the map
+    coin_radius_mm = 12.13
+    shear_modulus_MPa = 0.4
+    thickness_mm = 0.2
+
+    [map]          # optional: the (r_c, mu_s) map per material; see ctrt_sim.sweep.map
+    r_c = { from = 0.1, to = 0.7, num = 100 }
+    mu_s = { from = 0.2, to = 1.4, num = 100 }
+
+A grid key is ``table.key`` for any key a scene accepts (``sheet.r_c``, ``sheet.r_m``,
+``friction.static``, ``friction.kinetic``, ``material.model``, ``material.J_m``,
+``material.C01_over_C10``, ``slip.drag``, ``push.dt``, ``push.start``, ``solver.rtol``,
+``units.*``), ``push.steps[i].ramp_to|duration|hold`` for one step of the base push, or
+``push.speed`` (every duration, hold and ``push.dt`` divided by it). Naming a table the
+base lacks adds it (``slip.drag`` turns on rate-dependent slip). When a point changes
+``material.model``, base material parameters the new model does not take are dropped.
+
+Each point is the base scene with its values substituted and ``[output]`` removed (no
+animation), validated by :func:`ctrt_sim.scene_from_dict` and run by
+:func:`ctrt_sim.simulate`. A point that is invalid or fails is recorded with its
+error; the sweep goes on. Every finished point is appended (and flushed) to
+``OUT/sweep.csv`` at once; re-running with the same ``--out`` skips the points already
+there (keyed by their parameter values) and does the rest. Delete rows to recompute them.
+
+Executors: ``local`` (default) runs the points on a ``ProcessPoolExecutor`` with one
+process per core (``--workers N`` to change); ``dask`` runs them on an existing
+``dask.distributed`` cluster (``--address tcp://host:8786``; the optional extra
+``ctrt-sim[cluster]``; every worker needs ctrt-sim installed; start workers with one
+thread each, ``dask worker ADDRESS --nthreads 1``, since a point is pure Python). A script
+that calls :func:`run_sweep` itself needs the usual ``if __name__ == "__main__":`` guard
+(worker processes are started with ``forkserver`` or ``spawn``).
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from .._checks import fmt as _fmt
+from .._checks import suggest as _suggest
+from ..errors import SceneError
+from ..model.materials import MATERIALS
+from ..sim._schema import MODEL_PARAMS, SCHEMA, Problems, check_value, read_toml
+from ..sim.scene import scene_from_dict
+from ._values import MAX_VALUES, range_values
+from .map import parse_map
+
+SWEEP_CSV = "sweep.csv"
+SWEEP_PNG = "sweep.png"
+SUMMARY_JSON = "sweep_summary.json"
+MAP_CSV = "map.csv"
+MAP_PNG = "map.png"
+MAX_POINTS = 100_000
+
+RESULT_COLUMNS = [
+    "status",  # ok | invalid (scene rejected) | error (solver failed) | crashed (worker died)
+    "holds_at_rest",  # mu_c(r_c, T_ext = 0) <= mu_s
+    "release_tension_T0",  # release_tension(r_c, mu_s), whether or not the push reaches it
+    "push_peak_T0",
+    "released",  # the push reached the release tension (a slip_start event)
+    "release_t_s",
+    "release_T_ext_T0",
+    "ejected",
+    "ejection_t_s",
+    "ejection_r_c",
+    "n_events",
+    "stop_reason",
+    "release_tension_N_per_m",  # with [units]
+    "run_time_s",
+    "error",
+]
+_TOP_KEYS = {"sweep": None, "grid": None, "units": None, "map": None}
+_SWEEP_KEYS = ("name", "base", "description")
+_STEP_FIELDS = ("ramp_to", "duration", "hold")
+_SKIP_TABLES = ("scene", "output")  # not sweepable: the name is set per point, no animation
+STEP_RE = re.compile(r"^push\.steps\[(\d+)\]\.(\w+)$")
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A validated sweep file."""
+
+    path: Path
+    name: str
+    base_path: Path | None = None
+    base: dict | None = None
+    keys: tuple[str, ...] = ()
+    values: tuple[tuple, ...] = ()
+    units: dict | None = None
+    map: object = None  # sweepmap.MapSpec or None
+    description: str = ""
+    log_keys: tuple[str, ...] = ()  # keys given as log ranges (plotted on log axes)
+
+    @property
+    def columns(self) -> list[str]:
+        return list(self.keys) + RESULT_COLUMNS
+
+    def points(self) -> list[tuple]:
+        """Every combination of the grid values, in file order (last key fastest)."""
+        return list(itertools.product(*self.values)) if self.keys else []
+
+    def point_scene(self, values) -> dict:
+        """The scene dict of one point (what ``tomllib`` would return for it)."""
+        return point_scene(self.base, self.keys, values, self.units)
+
+    def label(self, values) -> str:
+        return ", ".join(f"{k}={cell(v)}" for k, v in zip(self.keys, values, strict=True))
+
+
+def cell(v) -> str:
+    """How a value is written in the CSV (and keyed for resuming)."""
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "True" if v else "False"
+    if isinstance(v, float):
+        return repr(v) if math.isfinite(v) else ""
+    return str(v)
+
+
+# ----------------------------------------------------------------------------- the file
+
+
+def _key_kind(key: str, base: dict, errs: list):
+    """The value kind ("num" | "str") of a grid key, or None (problem appended)."""
+    where = f'grid."{key}"'
+    if key == "push.speed":
+        return "num"
+    m = STEP_RE.match(key)
+    if m:
+        i, f = int(m.group(1)), m.group(2)
+        steps = base.get("push", {}).get("steps", [])
+        if f not in _STEP_FIELDS:
+            errs.append(
+                f"{where}: unknown step field{_suggest(f, _STEP_FIELDS)}; a step has "
+                "ramp_to, duration or hold"
+            )
+            return None
+        if not isinstance(steps, list) or i >= len(steps):
+            n = len(steps) if isinstance(steps, list) else 0
+            errs.append(f"{where}: the base scene's push has {n} steps (push.steps[0..{n - 1}])")
+            return None
+        st = steps[i] if isinstance(steps[i], dict) else {}
+        is_hold = "hold" in st
+        if is_hold != (f == "hold"):
+            kind = "a hold" if is_hold else "a ramp"
+            use = "hold" if is_hold else "ramp_to or duration"
+            errs.append(f"{where}: step {i} of the base push is {kind} step; sweep its {use}")
+            return None
+        return "num"
+    known = [f"{t}.{k}" for t, body in SCHEMA.items() if t not in _SKIP_TABLES for k in body] + [
+        "push.speed",
+        "push.steps[0].ramp_to",
+    ]
+    t, _, k = key.partition(".")
+    if t in _SKIP_TABLES:
+        errs.append(
+            f"{where}: [{t}] cannot be swept (each point is named after its values and"
+            " runs without animation)"
+        )
+        return None
+    if t not in SCHEMA or not k or k not in SCHEMA[t] or k == "steps":
+        if t == "push" and k == "steps":
+            hint = " (sweep one field of a step, e.g. 'push.steps[0].ramp_to')"
+        else:
+            hint = _suggest(key, known)
+        errs.append(
+            f"{where}: not a scene parameter{hint}; a grid key is table.key, e.g. "
+            "'sheet.r_c', 'friction.static', 'push.steps[0].duration', 'push.speed'"
+        )
+        return None
+    return {"int": "num"}.get(SCHEMA[t][k][0], SCHEMA[t][k][0])
+
+
+def _grid_values(key: str, spec, kind: str, errs: list):
+    where = f'grid."{key}"'
+    if isinstance(spec, dict):
+        if kind != "num":
+            errs.append(f"{where}: a range {{ from, to, num }} needs a numeric parameter")
+            return None
+        vals = range_values(where, spec, errs)
+        if vals is None:
+            return None
+    elif isinstance(spec, list):
+        vals = spec
+    else:
+        vals = [spec]
+    if not vals:
+        errs.append(f"{where} = []: needs at least one value")
+        return None
+    if len(vals) > MAX_VALUES:
+        errs.append(f"{where}: {len(vals)} values, at most {MAX_VALUES}")
+        return None
+    for v in vals:
+        if kind == "num":
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                errs.append(f"{where} = {_fmt(spec)}: every value must be a finite number")
+                return None
+            if key == "push.speed" and not v > 0:
+                errs.append(f"{where}: value {v!r} must be > 0 (a factor on the push rate)")
+                return None
+        elif not isinstance(v, str):
+            errs.append(f"{where} = {_fmt(spec)}: every value must be a string")
+            return None
+        elif key == "material.model" and v not in MATERIALS:
+            errs.append(
+                f"{where}: value {v!r} must be one of {', '.join(MATERIALS)}"
+                f"{_suggest(v, MATERIALS)}"
+            )
+            return None
+    if kind == "num":  # 1 and 1.0 are the same point
+        vals = [float(v) for v in vals]
+    cells = [cell(v) for v in vals]
+    if len(set(cells)) != len(cells):
+        errs.append(f"{where} = {_fmt(spec)}: repeats a value")
+        return None
+    return tuple(vals)
+
+
+def _check_model_params(base, keys, values, errs):
+    """A swept material parameter must belong to some model of the sweep."""
+    if "material.model" in keys:
+        models = set(values[keys.index("material.model")])
+    else:
+        models = {base.get("material", {}).get("model", "neo-hookean")}
+    for k in keys:
+        t, _, p = k.partition(".")
+        if t == "material" and p != "model":
+            if not any(p in MODEL_PARAMS.get(m, ()) for m in models):
+                errs.append(
+                    f'grid."{k}": not a parameter of {" or ".join(sorted(models))}; '
+                    "sweep material.model too, or change the base scene's model"
+                )
+
+
+def load_sweep(path) -> Sweep:
+    """Read and validate a sweep file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A TOML sweep file (see the module docstring for its format).
+
+    Returns
+    -------
+    Sweep
+
+    Raises
+    ------
+    SceneError
+        One line naming the file and every problem found.
+    """
+    path = Path(path)
+    raw = read_toml(path, "sweep")
+    errs = Problems()
+    _check_tables(raw, errs)
+    errs.raise_if_any(str(path))
+    sw = raw.get("sweep", {})
+    units = _units(raw["units"], errs) if "units" in raw else None
+    base = base_path = None
+    keys, values, log_keys = [], [], []
+    if "grid" in raw:
+        base_path, base = _base(path, sw, errs)
+        keys, values, log_keys = _grid(raw["grid"], base, errs)
+    map_spec = None
+    if "map" in raw:
+        map_units = units  # the sweep's [units], else the (validated) base scene's
+        if map_units is None and base is not None and isinstance(base.get("units"), dict):
+            map_units = base["units"]
+        map_spec = parse_map(raw["map"], errs, map_units)
+    errs.raise_if_any(str(path))
+    return Sweep(
+        path,
+        sw.get("name") or path.stem,
+        base_path,
+        base,
+        tuple(keys),
+        tuple(values),
+        units,
+        map_spec,
+        sw.get("description", ""),
+        tuple(log_keys),
+    )
+
+
+def _check_tables(raw, errs):
+    for t, body in raw.items():
+        if t not in _TOP_KEYS:
+            errs.append(
+                f"[{t}]: unknown table{_suggest(t, _TOP_KEYS)}; allowed: {', '.join(_TOP_KEYS)}"
+            )
+        elif not isinstance(body, dict):
+            errs.append(f"{t} = {_fmt(body)}: must be a table [{t}]")
+    if not errs and "grid" not in raw and "map" not in raw:
+        errs.append("needs a [grid] (parameters of a base scene to sweep) or a [map] table")
+    for k, v in raw.get("sweep", {}).items() if isinstance(raw.get("sweep"), dict) else ():
+        if k not in _SWEEP_KEYS:
+            errs.append(
+                f"sweep.{k}: unknown key{_suggest(k, _SWEEP_KEYS)}; allowed: "
+                f"{', '.join(_SWEEP_KEYS)}"
+            )
+        elif not isinstance(v, str):
+            errs.append(f"sweep.{k} = {_fmt(v)}: must be a string")
+    if not errs and "grid" in raw and "base" not in raw.get("sweep", {}):
+        errs.append('sweep.base: missing; a [grid] sweeps a base scene: base = "scene.toml"')
+
+
+def _units(table, errs):
+    """``[units]`` checked against the scene's own schema."""
+    units = {}
+    for k, v in table.items():
+        if k not in SCHEMA["units"]:
+            errs.append(
+                f"units.{k}: unknown key{_suggest(k, SCHEMA['units'])}; allowed: "
+                f"{', '.join(SCHEMA['units'])}"
+            )
+            continue
+        kind, _, chk = SCHEMA["units"][k]
+        got = check_value(f"units.{k}", v, kind, chk, errs)
+        if got is not None:
+            units[k] = got
+    for k, (_, req, _) in SCHEMA["units"].items():
+        if req and k not in table:
+            errs.append(f"units.{k}: missing (required in [units])")
+    return units
+
+
+def _base(path, sw, errs):
+    """The base scene (path and dict), which must itself be a valid scene."""
+    base_path = Path(sw["base"])
+    if not base_path.is_absolute():
+        base_path = path.parent / base_path
+    try:
+        base = read_toml(base_path, "scene")
+        scene_from_dict(_without_output(base), source=str(base_path))
+    except SceneError as e:
+        errs.append(f"sweep.base = {sw['base']!r}: the base scene is not valid: {e}")
+        errs.raise_if_any(str(path))
+    return base_path, base
+
+
+def _grid(grid, base, errs):
+    """``(keys, values, log_keys)`` of the ``[grid]`` table."""
+    keys, values, log_keys = [], [], []
+    if not grid:
+        errs.append('[grid]: empty; name at least one parameter, e.g. "sheet.r_c" = [0.3]')
+    for key, spec in grid.items():
+        kind = _key_kind(key, base, errs)
+        if kind is None:
+            continue
+        vals = _grid_values(key, spec, kind, errs)
+        if vals is not None:
+            keys.append(key)
+            values.append(vals)
+            if isinstance(spec, dict) and spec.get("scale") == "log":
+                log_keys.append(key)
+    _check_model_params(base, keys, values, errs)
+    n = math.prod(len(v) for v in values) if values else 0
+    if n > MAX_POINTS:
+        errs.append(f"[grid]: {n} points; at most {MAX_POINTS} in one sweep")
+    return keys, values, log_keys
+
+
+def _without_output(d: dict) -> dict:
+    return {k: v for k, v in d.items() if k != "output"}
+
+
+def _set(d: dict, key: str, v) -> None:
+    m = STEP_RE.match(key)
+    if m:
+        d["push"]["steps"][int(m.group(1))][m.group(2)] = v
+        return
+    t, _, k = key.partition(".")
+    tbl = d.setdefault(t, {})
+    tbl[k] = v
+
+
+def point_scene(base: dict, keys, values, units: dict | None = None) -> dict:
+    """The base scene with the values of one point substituted (see module doc)."""
+    d = copy.deepcopy(_without_output(base))
+    if units is not None:
+        d["units"] = dict(units)
+    speed = None
+    for k, v in zip(keys, values, strict=True):
+        if k == "push.speed":
+            speed = v
+        else:
+            _set(d, k, v)
+    if "material.model" in keys and isinstance(d.get("material"), dict):
+        model = d["material"]["model"]
+        mine = {k.partition(".")[2] for k in keys if k.startswith("material.")}
+        for p in list(d["material"]):
+            if p != "model" and p not in mine and p not in MODEL_PARAMS.get(model, ()):
+                del d["material"][p]
+    if speed is not None:
+        pu = d["push"]
+        pu["dt"] = pu["dt"] / speed
+        for st in pu["steps"]:
+            for f in ("duration", "hold"):
+                if f in st:
+                    st[f] = st[f] / speed
+    lab = ", ".join(f"{k}={cell(v)}" for k, v in zip(keys, values, strict=True))
+    d.setdefault("scene", {})
+    d["scene"]["name"] = f"{d['scene'].get('name', 'sweep point')} [{lab}]"
+    return d

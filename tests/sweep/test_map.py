@@ -1,0 +1,136 @@
+"""The "will the trick work?" map: release tensions against the scalar solver, outcomes,
+robustness of the batch, the rim radius, the sweep file's [map] and the shipped map."""
+
+import csv
+import math
+import time
+
+import numpy as np
+import pytest
+from conftest import SCENARIOS
+
+from ctrt_sim import equilibrium, release_tension
+from ctrt_sim.cli import main as cli_main
+from ctrt_sim.model.batch import rim_radius_batch
+from ctrt_sim.sweep import load_sweep
+from ctrt_sim.sweep.map import compute_map, release_map
+
+
+def write(tmp_path, text, name="s_sweep.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def read_csv(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_map_release_tension_matches_the_scalar_solver():
+    rc = np.linspace(0.15, 0.6, 100)
+    mu = np.linspace(0.2, 1.4, 100)
+    t = time.perf_counter()
+    m = release_map(rc, mu, material="neo-hookean")
+    seconds = time.perf_counter() - t
+    assert seconds < 10.0, seconds  # the speed goal: 100 x 100 in under 10 s
+    assert m["T_release"].shape == (100, 100)
+    for i, j in [(0, 0), (33, 10), (50, 50), (80, 20), (99, 99), (60, 85)]:
+        r, s = rc[j], mu[i]
+        mu_rest = equilibrium(r, 0.0).mu_c
+        assert m["mu_rest"][i, j] == pytest.approx(mu_rest, abs=1e-7)
+        if mu_rest > s:
+            assert m["outcome"][i, j] == "cannot_hold" and math.isnan(m["T_release"][i, j])
+        else:
+            ref = release_tension(r, s, rtol=1e-11)
+            assert m["outcome"][i, j] == "holds"
+            assert abs(m["T_release"][i, j] - ref) <= 1e-6 * ref, (r, s)
+    assert (m["outcome"] == "cannot_hold").sum() > 100 and (m["outcome"] == "holds").sum() > 5000
+
+
+def test_map_outcomes_of_every_material():
+    rc = np.array([0.2, 0.3, 0.4])
+    mu = np.array([0.3, 0.6, 1.3])
+    hk = release_map(rc, mu, material="hookean")
+    assert hk["outcome"][2, 0] == "not_realizable"  # R' >= 0 in the fold (Sect. 2.1.3)
+    assert hk["outcome"][0, 2] == "cannot_hold"
+    assert hk["T_release"][1, 2] == pytest.approx(
+        release_tension(0.4, 0.6, material="hookean"), rel=1e-12
+    )
+    g = release_map(rc, mu, material="gent")  # J_m = 30 locks at 1/r_c ~ 4.06
+    assert list(g["outcome"][:, 0]) == ["beyond_limit"] * 3
+    assert g["T_release"][1, 2] == pytest.approx(
+        release_tension(0.4, 0.6, material="gent"), rel=1e-6
+    )
+    # the shared-step batch integrator can give up (it does on a batch that includes
+    # locked stretches): the map then splits the batch, down to the scalar solver
+
+
+def test_map_survives_a_failing_batch_solver(monkeypatch):
+    import ctrt_sim.sweep.map as mapmod
+    from ctrt_sim.errors import SolverError
+
+    rc, mu = np.linspace(0.26, 0.5, 6), np.array([0.5, 0.9, 1.2])
+    ref = release_map(rc, mu, material="gent")
+    real = mapmod.release_tension_batch
+    calls = []
+
+    def flaky(r_c, mu_s, **kw):
+        calls.append(np.size(r_c))
+        if np.min(r_c) < 0.3:  # every batch that holds r_c = 0.26 fails
+            raise SolverError("batch integrator: step size underflow")
+        return real(r_c, mu_s, **kw)
+
+    monkeypatch.setattr(mapmod, "release_tension_batch", flaky)
+    got = release_map(rc, mu, material="gent")
+    assert len(calls) > 3 and 1 in calls  # split, and single points went to the scalar solver
+    assert (got["outcome"] == ref["outcome"]).all()
+    ok = ref["outcome"] == "holds"
+    assert np.allclose(got["T_release"][ok], ref["T_release"][ok], rtol=1e-6, atol=0)
+
+
+def test_rim_radius_matches_the_equilibrium_object():
+    for mat in ("neo-hookean", "mooney-rivlin", "hookean"):
+        m = release_map([0.3, 0.45], [0.9], material=mat)
+        R = rim_radius_batch(m["r_h"], m["R_h"], material=mat, r_m=1.2)
+        for j, r in enumerate((0.3, 0.45)):
+            e = equilibrium(r, float(m["T_release"][0, j]), material=mat)
+            assert R[0, j] == pytest.approx(e.rim_radius(), rel=1e-6)
+            assert m["R_rim"][0, j] == pytest.approx(R[0, j], rel=1e-12)
+
+
+def test_map_from_a_sweep_file_writes_png_and_csv(tmp_path, capsys):
+    p = write(
+        tmp_path,
+        '[sweep]\nname = "small map"\n[map]\n'
+        "r_c = { from = 0.2, to = 0.6, num = 12 }\nmu_s = { from = 0.3, to = 1.2, num = 10 }\n"
+        'materials = ["neo-hookean", { model = "gent", J_m = 30 }]\nmark = [0.4, 0.6]\n'
+        "[units]\ncoin_radius_mm = 12.13\nshear_modulus_MPa = 0.4\nthickness_mm = 0.2\n",
+    )
+    out = tmp_path / "out"
+    assert cli_main(["sweep", str(p), "--out", str(out)]) == 0
+    assert "map: neo-hookean" in capsys.readouterr().out
+    rows = read_csv(out / "map.csv")
+    assert len(rows) == 2 * 12 * 10
+    nh = [r for r in rows if r["material"] == "neo-hookean" and r["outcome"] == "holds"]
+    r = min(nh, key=lambda r: abs(float(r["r_c"]) - 0.4) + abs(float(r["mu_s"]) - 0.6))
+    T = float(r["T_release_T0"])
+    assert float(r["T_release_N_per_m"]) == pytest.approx(T * 320.0)
+    e = equilibrium(float(r["r_c"]), T)
+    F = T * 320.0 * 2 * math.pi * e.rim_radius() * 12.13e-3
+    assert float(r["edge_force_N"]) == pytest.approx(F, rel=1e-6)
+    assert {x["outcome"] for x in rows if x["material"].startswith("gent")} >= {
+        "beyond_limit",
+        "holds",
+        "cannot_hold",
+    }
+    assert (out / "map.png").stat().st_size > 20_000
+    assert not (out / "sweep.csv").exists()
+
+
+@pytest.mark.slow
+def test_full_map_of_the_shipped_file():
+    sw = load_sweep(SCENARIOS / "will_it_work_sweep.toml")
+    m = compute_map(sw.map)
+    assert m.seconds["neo-hookean"] < 10.0
+    assert m.marks["neo-hookean"]["T_release"] == pytest.approx(0.14182691568, rel=1e-8)

@@ -1,0 +1,199 @@
+"""The package's house rules, checked on its source: layers import one way only
+(function-level imports included), no cycles, small files and functions, one
+dispatch, typed errors instead of message text, no paths outside the package,
+and docstrings on the public API."""
+
+import ast
+import importlib
+import inspect
+
+import pytest
+from conftest import ROOT
+
+import ctrt_sim
+
+PKG = ROOT / "ctrt_sim"
+# what a module may import: only modules of its own rank or lower
+RANK = {
+    "errors": 0,
+    "_checks": 0,
+    "_version": 0,
+    "_progress": 0,
+    "_resources": 0,
+    "model": 1,
+    "sim": 2,
+    "output": 3,
+    "figures": 4,
+    "sweep": 4,
+    "bench": 5,
+    "cli": 6,
+}
+COMPAT = {"ctrt_sim", "ctrt_sim.simulate", "ctrt_sim.scene", "ctrt_sim.batch", "ctrt_sim.__main__"}
+MAX_LINES, MAX_FUNCTION = 500, 60
+
+
+def _modules():
+    out = {}
+    for f in sorted(PKG.rglob("*.py")):
+        rel = f.relative_to(ROOT).with_suffix("")
+        parts = list(rel.parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        out[".".join(parts)] = f
+    return out
+
+
+MODULES = _modules()
+
+
+def _imports(name, path):
+    """Every ctrt_sim module ``name`` imports, anywhere in the file."""
+    pkg = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = pkg.split(".")[: len(pkg.split(".")) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            subs = {f"{mod}.{a.name}" for a in node.names if f"{mod}.{a.name}" in MODULES}
+            found |= subs
+            if len(subs) < len(node.names):  # names from the module itself
+                found.add(mod)
+    return {m for m in found if m in MODULES and m != name}
+
+
+GRAPH = {n: _imports(n, p) for n, p in MODULES.items()}
+
+
+def _rank(name):
+    parts = name.split(".")
+    return RANK[parts[1]] if len(parts) > 1 else 99
+
+
+@pytest.mark.parametrize("name", sorted(set(MODULES) - COMPAT))
+def test_imports_run_one_way(name):
+    bad = [m for m in GRAPH[name] if m in COMPAT or _rank(m) > _rank(name)]
+    assert not bad, f"{name} imports a higher layer: {bad}"
+
+
+def test_no_import_cycle():
+    index, low, stack, on, cycles = {}, {}, [], set(), []
+
+    def visit(v):  # Tarjan's strongly connected components
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in GRAPH[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                cycles.append(sorted(comp))
+
+    for v in sorted(GRAPH):
+        if v not in index:
+            visit(v)
+    assert not cycles
+
+
+def test_the_rank_table_knows_every_subpackage():
+    layered = {n.split(".")[1] for n in set(MODULES) - COMPAT if n.count(".")}
+    assert layered <= set(RANK), layered - set(RANK)
+
+
+@pytest.mark.parametrize("name", sorted(MODULES))
+def test_files_and_functions_are_small(name):
+    src = MODULES[name].read_text()
+    assert src.count("\n") <= MAX_LINES, name
+    for node in ast.walk(ast.parse(src)):
+        if isinstance(node, ast.FunctionDef):
+            body = node.body
+            doc = isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant)
+            start = body[1].lineno if doc and len(body) > 1 else body[0].lineno
+            assert node.end_lineno - start + 1 <= MAX_FUNCTION, f"{name}.{node.name}"
+
+
+def _source():
+    return {n: p.read_text() for n, p in MODULES.items()}
+
+
+def test_no_control_flow_on_message_text():
+    for name, src in _source().items():
+        for node in ast.walk(ast.parse(src)):
+            if isinstance(node, ast.Compare) and any(isinstance(o, ast.In) for o in node.ops):
+                for side in [node.left, *node.comparators]:
+                    is_str_call = (
+                        isinstance(side, ast.Call)
+                        and isinstance(side.func, ast.Name)
+                        and side.func.id == "str"
+                    )
+                    assert not is_str_call, f"{name}:{node.lineno} tests an error's text"
+
+
+def test_one_dispatch_for_hookean_vs_general():
+    """No code asks which material it has: the material names its solver."""
+    for name, src in _source().items():
+        for node in ast.walk(ast.parse(src)):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "isinstance":
+                assert "Hookean" not in ast.unparse(node), f"{name}:{node.lineno}"
+            if isinstance(node, ast.Compare):
+                text = ast.unparse(node)
+                assert ".name ==" not in text and "'hookean'" not in text, f"{name}:{node.lineno}"
+
+
+def test_the_package_never_builds_paths_outside_itself():
+    for name, src in _source().items():
+        assert "__file__" not in src and "parents[" not in src, name
+
+
+def test_shipped_scenes_are_package_data():
+    from ctrt_sim._resources import scenario_path, shipped_files
+
+    names = {p.name for p in shipped_files()}
+    assert names == {p.name for p in (ROOT / "scenarios").glob("*.toml")}
+    assert (
+        scenario_path("classic_quarter").read_bytes()
+        == (ROOT / "scenarios" / "classic_quarter.toml").read_bytes()
+    )
+    with pytest.raises(FileNotFoundError):
+        scenario_path("no_such_scene")
+
+
+def _public_callables():
+    for name in sorted(MODULES):
+        if any(p.startswith("_") for p in name.split(".")[1:]) or name in COMPAT:
+            continue
+        mod = importlib.import_module(name)
+        for attr, obj in vars(mod).items():
+            if attr.startswith("_") or getattr(obj, "__module__", None) != name:
+                continue
+            if inspect.isfunction(obj) or inspect.isclass(obj):
+                yield f"{name}.{attr}", obj
+
+
+def test_every_public_function_and_class_has_a_docstring():
+    missing = [n for n, obj in _public_callables() if not (obj.__doc__ or "").strip()]
+    assert not missing
+
+
+@pytest.mark.parametrize("name", [n for n in ctrt_sim.__all__ if n[0].islower() and n[0] != "_"])
+def test_the_public_api_has_numpydoc_sections(name):
+    doc = getattr(ctrt_sim, name).__doc__ or ""
+    assert "Returns\n    -------" in doc or "Returns\n        -------" in doc, name
+    sig = inspect.signature(getattr(ctrt_sim, name))
+    if sig.parameters:
+        assert "Parameters\n" in doc or "As for" in doc, name
