@@ -60,6 +60,9 @@ class Result:
         One per output step or cascade sub-state, keys :data:`COLUMNS` (plus
         :data:`UNIT_COLUMNS` with ``[units]``); ``phase`` is ``stick``, ``slip``
         or ``ejected``; quantities undefined after ejection are ``None``.
+    states : list of Equilibrium or None
+        The solved state of each row (``None`` where there is no fold), so that
+        drawing a run never solves a state again.
     stop_reason : str
         Why the run ended.
     error : str or None
@@ -69,6 +72,7 @@ class Result:
     scene: Scene
     events: list[Event] = field(default_factory=list)
     rows: list[dict] = field(default_factory=list)
+    states: list = field(default_factory=list, repr=False)
     stop_reason: str = "end of push"
     error: str | None = None
 

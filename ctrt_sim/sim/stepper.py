@@ -60,6 +60,7 @@ class Stepper:
                     T, T0, e.rim_radius(), sc.units.coin_radius_mm
                 )
         self.res.rows.append(r)
+        self.res.states.append(e)
 
     def event(self, kind, t, T, r_c, note=""):
         self.res.events.append(Event(kind, t, T, r_c, note))
