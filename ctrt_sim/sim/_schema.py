@@ -37,6 +37,7 @@ SCHEMA: dict[str, dict[str, tuple]] = {
     "units": {
         "coin_radius_mm": ("num", True, ("gt", 0.0)),
         "coin_thickness_mm": ("num", False, ("gt", 0.0)),
+        "cup_depth_mm": ("num", False, ("gt", 0.0)),
         "shear_modulus_MPa": ("num", True, ("gt", 0.0)),
         "thickness_mm": ("num", True, ("gt", 0.0)),
     },

@@ -28,12 +28,17 @@ DEFAULT_CSV = "timeseries.csv"
 
 @dataclass(frozen=True)
 class Units:
-    """Physical scales: lengths in mm, modulus in MPa; ``T0 = 4 G h0`` in N/m."""
+    """Physical scales: lengths in mm, modulus in MPa; ``T0 = 4 G h0`` in N/m.
+
+    ``coin_thickness_mm`` and ``cup_depth_mm`` (from the sheet's rim down to the
+    bottom of the cup) are optional; the animation draws them to scale.
+    """
 
     coin_radius_mm: float
     shear_modulus_MPa: float
     thickness_mm: float
     coin_thickness_mm: float | None = None
+    cup_depth_mm: float | None = None
 
     @property
     def T0_N_per_m(self) -> float:
