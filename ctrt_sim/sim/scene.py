@@ -202,7 +202,11 @@ def _units(vals):
     if not u:
         return None
     return Units(
-        u["coin_radius_mm"], u["shear_modulus_MPa"], u["thickness_mm"], u.get("coin_thickness_mm")
+        u["coin_radius_mm"],
+        u["shear_modulus_MPa"],
+        u["thickness_mm"],
+        u.get("coin_thickness_mm"),
+        u.get("cup_depth_mm"),
     )
 
 
