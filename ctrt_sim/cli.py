@@ -1,9 +1,12 @@
-"""Command line: ``ctrt-sim run | validate | solve | figures | bench | sweep``.
+"""Command line: ``ctrt-sim run | validate | solve | materials | scenes | figures | bench |
+sweep``.
 
 This module owns argparse and every command's ``main``; it is the only one that
 prints (progress bars go through :mod:`ctrt_sim._progress`, which it turns on
-when stderr is a terminal). Errors a user can fix exit with status 2 and one
-line on stderr. Each command imports what it needs when it runs.
+when stderr is a terminal; the text comes from :mod:`ctrt_sim._report`). Exit
+status: 0 the command did its job; 1 a run stopped early (a solve failed or the
+model's limit was reached; what was computed is written); 2 bad input (one line
+on stderr, nothing written). Each command imports what it needs when it runs.
 """
 
 from __future__ import annotations
@@ -14,20 +17,42 @@ import time
 from pathlib import Path
 
 from . import _progress
-from .errors import CtrtError
+from ._version import __version__
+from .errors import CtrtError, SceneError
+
+
+def _resolve(name: str) -> Path:
+    """A file path, or the name of a shipped scene or sweep (with or without .toml)."""
+    p = Path(name)
+    if p.exists() or p.suffix == ".toml" and p.parent != Path("."):
+        return p
+    from ._resources import scenario_path
+
+    try:
+        return scenario_path(name)
+    except FileNotFoundError:
+        return p  # the loader says "no such file"
 
 
 def _cmd_solve(args) -> int:
-    from .model.equilibrium import equilibrium
+    from ._report import equilibrium_lines
+    from .errors import NoEquilibriumError
+    from .model.equilibrium import T_max, equilibrium, release_tension
 
-    e = equilibrium(args.r_c, args.T_ext, material=args.material, r_m=args.r_m, rtol=args.rtol)
-    print(e)
+    kw = dict(material=args.material, r_m=args.r_m, rtol=args.rtol)
+    e = equilibrium(args.r_c, args.T_ext, **kw)
+    release = None
+    if args.mu is not None:
+        try:
+            release = (args.mu, release_tension(args.r_c, args.mu, **kw), None)
+        except NoEquilibriumError as err:
+            release = (args.mu, None, str(err).split(": ", 1)[-1])
+    for line in equilibrium_lines(e, T_max(args.r_c, **kw), release):
+        print(line)
     if args.out:
         from .output.plots import plot_profile
 
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        path = plot_profile(e, out / "profile.png")
+        path = plot_profile(e, Path(args.out) / "profile.png")
         print(f"R(r) plot written to {path}")
     else:
         print("(add --out DIR to save the R(r), tension and thickness plot)")
@@ -35,9 +60,11 @@ def _cmd_solve(args) -> int:
 
 
 def _cmd_validate(args) -> int:
+    from ._report import plural
     from .sim.scene import load_scene
 
-    sc = load_scene(args.scene)
+    path = _resolve(args.scene)
+    sc = load_scene(path)
     effects = [
         n
         for n, on in (
@@ -48,34 +75,74 @@ def _cmd_validate(args) -> int:
         if on
     ]
     print(
-        f"{args.scene}: ok ({sc.name!r}, {sc.material!r}, r_c = {sc.r_c:g}, "
-        f"mu_s = {sc.mu_s:g}, mu_k = {sc.mu_k:g}, {len(sc.push.segments)} push steps over "
-        f"{sc.push.duration:g} s; effects: {', '.join(effects) or 'none'})"
+        f"{path}: ok ({sc.name!r}, {sc.material!r}, r_c = {sc.r_c:g}, "
+        f"mu_s = {sc.mu_s:g}, mu_k = {sc.mu_k:g}, {plural(len(sc.push.segments), 'push step')} "
+        f"over {sc.push.duration:g} s, {plural(_n_out(sc), 'output step')}; "
+        f"effects: {', '.join(effects) or 'none'})"
     )
     return 0
 
 
+def _n_out(sc) -> int:
+    import math
+
+    return max(1, math.ceil(sc.push.duration / sc.dt - 1e-9))
+
+
+def _with_animation(sc, name):
+    """The scene with ``[output] animation = name`` (checked like the scene's own key)."""
+    import dataclasses
+
+    from .sim.scene import Output, animation_problem
+
+    why = animation_problem(name)
+    if why:
+        raise SceneError(f"--animation {name!r}: {why}", key="--animation")
+    out = sc.output or Output()
+    return dataclasses.replace(sc, output=dataclasses.replace(out, animation=name))
+
+
 def _cmd_run(args) -> int:
+    from ._report import run_report
     from .output.writers import write_run
     from .sim.scene import load_scene
     from .sim.stepper import simulate
 
-    sc = load_scene(args.scene)  # a bad scene stops here: nothing is written
-    out = Path(args.out) if args.out else Path("outputs") / Path(args.scene).stem
+    path = _resolve(args.scene)
+    sc = load_scene(path)  # a bad scene stops here: nothing is written
+    if args.animation:
+        sc = _with_animation(sc, args.animation)
+    out = Path(args.out) if args.out else Path("outputs") / path.stem
     res = simulate(sc)
     written = write_run(res, out)
-    rel = res.first("slip_start")
-    ej = res.first("ejection")
-    print(
-        f"{sc.name}: "
-        + (f"slip starts at t = {rel.t:.4f} s (T_ext = {rel.T_ext:.5f} T0)" if rel else "no slip")
-        + (f"; coin ejected at t = {ej.t:.4f} s (r_c = {ej.r_c:.4f})" if ej else "; coin held")
-    )
+    if args.plot:
+        from .output.timeline import build_timeline, timeline_data
+        from .output.writers import save_figure
+
+        written.append(save_figure(build_timeline(timeline_data(res)), out / "timeline.png"))
+    for line in run_report(res):
+        print(line)
     for p in written:
         print(f"wrote {p}")
     if res.error:
-        print(f"ctrt-sim: error: {res.error}", file=sys.stderr)
+        print(f"ctrt-sim: run stopped early: {res.error}", file=sys.stderr)
         return 1
+    return 0
+
+
+def _cmd_materials(args) -> int:
+    from .model.catalog import describe
+
+    for line in describe():
+        print(line)
+    return 0
+
+
+def _cmd_scenes(args) -> int:
+    from ._report import scenes_lines
+
+    for line in scenes_lines():
+        print(line)
     return 0
 
 
@@ -108,8 +175,9 @@ def _cmd_sweep(args) -> int:
     from .sweep.run import run_sweep
     from .sweep.spec import SWEEP_CSV, load_sweep
 
-    sweep = load_sweep(args.sweep)
-    out = Path(args.out) if args.out else Path("outputs") / Path(args.sweep).stem
+    path = _resolve(args.sweep)
+    sweep = load_sweep(path)
+    out = Path(args.out) if args.out else Path("outputs") / path.stem
     res = run_sweep(sweep, out, executor=args.executor, workers=args.workers, address=args.address)
     for w in res.warnings:
         print(f"ctrt-sim: warning: {w}", file=sys.stderr)
@@ -134,47 +202,72 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _add_solve(sub):
+    s = sub.add_parser("solve", help="one equilibrium state (r_c, T_ext); T_max and the release")
+    s.add_argument("r_c", type=float, help="material radius on the coin edge (0 < r_c < 1)")
+    s.add_argument("T_ext", type=float, nargs="?", default=0.0, help="edge tension in T0")
+    s.add_argument(
+        "--material",
+        default="neo-hookean",
+        help="hookean, neo-hookean (default), mooney-rivlin, gent, or with parameters as "
+        "printed, e.g. 'gent(J_m=20)' (see ctrt-sim materials)",
+    )
+    s.add_argument("--mu", type=float, default=None, help="static friction: also the release")
+    s.add_argument("--r-m", dest="r_m", type=float, default=1.2, help="held edge (default 1.2)")
+    s.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
+    s.add_argument("--out", default=None, help="folder for profile.png")
+    s.set_defaults(func=_cmd_solve)
+
+
+def _add_run(sub):
+    r = sub.add_parser(
+        "run",
+        help="simulate a push scene; writes summary.json, the time series"
+        " and the outputs the scene asks for",
+    )
+    r.add_argument("scene", help="scene file (TOML), or the name of a shipped scene")
+    r.add_argument(
+        "--out",
+        default=None,
+        help="output folder (default outputs/STEM, STEM the scene file's name without .toml)",
+    )
+    r.add_argument("--plot", action="store_true", help="also write timeline.png")
+    r.add_argument(
+        "--animation",
+        default=None,
+        metavar="NAME.gif|NAME.mp4",
+        help="also write this animation (in the output folder)",
+    )
+    r.set_defaults(func=_cmd_run)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``ctrt-sim`` argument parser (every command and option)."""
     p = argparse.ArgumentParser(
         prog="ctrt-sim",
         description="Coin-through-the-rubber trick: equilibrium, slip and ejection.",
     )
+    p.add_argument("--version", action="version", version=f"ctrt-sim {__version__}")
     sub = p.add_subparsers(dest="cmd", required=True)
-    s = sub.add_parser("solve", help="one equilibrium state (r_c, T_ext) and its R(r) plot")
-    s.add_argument("r_c", type=float, help="material radius on the coin edge (0 < r_c < 1)")
-    s.add_argument("T_ext", type=float, nargs="?", default=0.0, help="edge tension in T0")
-    s.add_argument("--material", default="neo-hookean")
-    s.add_argument("--r-m", dest="r_m", type=float, default=1.2)
-    s.add_argument("--rtol", type=float, default=1e-8)
-    s.add_argument("--out", default=None, help="folder for profile.png")
-    s.set_defaults(func=_cmd_solve)
-
-    r = sub.add_parser(
-        "run",
-        help="simulate a push scene; writes summary.json, the time series"
-        " and the outputs the scene asks for",
-    )
-    r.add_argument("scene", help="scene file (TOML)")
-    r.add_argument("--out", default=None, help="output folder (default outputs/<scene name>)")
-    r.set_defaults(func=_cmd_run)
-
+    _add_solve(sub)
+    _add_run(sub)
     v = sub.add_parser("validate", help="check a scene file without running it")
-    v.add_argument("scene")
+    v.add_argument("scene", help="scene file (TOML), or the name of a shipped scene")
     v.set_defaults(func=_cmd_validate)
-
+    sub.add_parser("materials", help="the materials, their parameters and limits").set_defaults(
+        func=_cmd_materials
+    )
+    sub.add_parser("scenes", help="the shipped scenes and sweeps").set_defaults(func=_cmd_scenes)
     f = sub.add_parser("figures", help="reproduce the paper's figures (and more) as PNG")
-    f.add_argument("--out", default="outputs/figures")
+    f.add_argument("--out", default="outputs/figures", help="default outputs/figures")
     f.set_defaults(func=_cmd_figures)
-
     b = sub.add_parser("bench", help="work-precision study: what accuracy costs in time")
-    b.add_argument("--quick", action="store_true", help="a shorter run (under 2 minutes)")
-    b.add_argument("--out", default="outputs/bench")
+    b.add_argument("--quick", action="store_true", help="a shorter run (about a minute)")
+    b.add_argument("--out", default="outputs/bench", help="default outputs/bench")
     b.set_defaults(func=_cmd_bench)
-
     w = sub.add_parser("sweep", help="parameter sweep over a base scene; the 'will it work?' map")
-    w.add_argument("sweep", help="sweep file (TOML)")
-    w.add_argument("--out", default=None, help="output folder (default outputs/<sweep file name>)")
+    w.add_argument("sweep", help="sweep file (TOML), or the name of a shipped sweep")
+    w.add_argument("--out", default=None, help="output folder (default outputs/STEM)")
     w.add_argument("--executor", choices=["local", "dask"], default="local")
     w.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
     w.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
@@ -183,7 +276,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``ctrt-sim``; returns the exit status (0 ok, 1 a run failed, 2 bad input)."""
+    """Entry point of ``ctrt-sim``; returns the exit status (0 ok, 1 a run stopped early,
+    2 bad input)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     _progress.enable(sys.stderr.isatty())

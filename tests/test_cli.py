@@ -214,3 +214,148 @@ def test_unwritable_output_folder_is_one_line_exit_2(tmp_path, capsys):
     )
     assert code == 2 and se.count("\n") == 1 and "cannot write" in se
     assert "Traceback" not in se
+
+
+# ------------------------------------------------------------------ a command line that helps
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0
+    import ctrt_sim
+
+    assert capsys.readouterr().out.strip() == f"ctrt-sim {ctrt_sim.__version__}"
+
+
+def test_materials_lists_parameters_defaults_and_limits(capsys):
+    code, so, _ = run_cli(["materials"], capsys)
+    assert code == 0
+    for name in ("hookean", "neo-hookean", "mooney-rivlin", "gent"):
+        assert any(line.startswith(f"{name}:") for line in so.splitlines())
+    assert "J_m = 30 by default" in so and "C01_over_C10 = 0.1 by default" in so
+    assert "locking" in so and "gent(J_m=20)" in so
+
+
+def test_scenes_lists_every_shipped_file_with_its_kind(capsys):
+    code, so, _ = run_cli(["scenes"], capsys)
+    assert code == 0
+    lines = so.splitlines()
+    for p in SCENARIOS.glob("*.toml"):
+        line = next(x for x in lines if x.split()[0] == p.stem)
+        kind = "sweep" if "sweep" in p.stem else "scene"
+        assert line.split()[1] == kind and len(line.split()) > 3
+
+
+def test_run_a_shipped_scene_by_name_from_anywhere(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, so, _ = run_cli(["run", "no_kinetic_drop"], capsys)
+    assert code == 0
+    assert (tmp_path / "outputs" / "no_kinetic_drop" / "summary.json").exists()
+
+
+def test_run_help_names_the_default_output_folder(capsys):
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    assert "outputs/STEM" in capsys.readouterr().out
+
+
+def test_console_report_names_every_event_and_why_it_stopped(tmp_path, capsys):
+    code, so, _ = run_cli(["run", "restick_staircase", "--out", str(tmp_path)], capsys)
+    assert code == 0
+    assert "4 events" in so
+    assert so.count("slip starts") == 2 and "re-sticks" in so and "coin ejected" in so
+    assert "stopped: the coin was ejected" in so
+
+
+def test_run_plot_writes_the_timeline(tmp_path, capsys):
+    code, so, _ = run_cli(["run", "below_release", "--out", str(tmp_path), "--plot"], capsys)
+    assert code == 0 and "no slip" in so
+    assert (tmp_path / "timeline.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_run_animation_option_checks_the_name(tmp_path, capsys):
+    code, _, se = run_cli(
+        ["run", "below_release", "--out", str(tmp_path), "--animation", "a.png"], capsys
+    )
+    assert code == 2 and "--animation" in se and ".gif or .mp4" in se
+    assert not tmp_path.exists() or not any(tmp_path.iterdir())
+
+
+@pytest.mark.slow
+def test_run_animation_option_adds_an_animation(tmp_path, capsys):
+    d = base_scene(push={"dt": 0.2, "steps": [{"ramp_to": 0.1, "duration": 0.6}]})
+    p = tmp_path / "s.toml"
+    p.write_text(toml(d))
+    code, _, _ = run_cli(
+        ["run", str(p), "--out", str(tmp_path / "o"), "--animation", "a.gif"], capsys
+    )
+    assert code == 0 and (tmp_path / "o" / "a.gif").stat().st_size > 1000
+
+
+def test_solve_accepts_printed_material_names_and_gives_release_and_T_max(capsys):
+    import ctrt_sim as cs
+
+    code, so, _ = run_cli(
+        ["solve", "0.4", "0.1", "--material", "gent(J_m=20)", "--mu", "0.6"], capsys
+    )
+    assert code == 0 and "gent(J_m=20)" in so
+    tmax = cs.T_max(0.4, material=cs.get_material("gent", J_m=20))
+    assert f"{tmax:.6g}" in so
+    rel = cs.release_tension(0.4, 0.6, material="gent(J_m=20)")
+    assert f"{rel:.6g}" in so
+    code, so, _ = run_cli(["solve", "0.4", "--mu", "0.01"], capsys)
+    assert code == 0 and "cannot hold even at rest" in so
+    code, _, se = run_cli(["solve", "0.4", "--material", "gent(Jm=20)"], capsys)
+    assert code == 2 and "did you mean 'J_m'" in se and len(se.strip().splitlines()) == 1
+
+
+def test_a_sweep_file_is_named_as_such(capsys):
+    code, _, se = run_cli(["validate", str(SCENARIOS / "quarter_sweep.toml")], capsys)
+    assert code == 2 and "is a sweep file" in se and "ctrt-sim sweep" in se
+    code, _, se = run_cli(["sweep", str(SCENARIOS / "classic_quarter.toml")], capsys)
+    assert code == 2 and "is a scene file" in se and "ctrt-sim run" in se
+
+
+def test_every_problem_of_a_scene_at_once(tmp_path, capsys):
+    d = base_scene(sheet={"r_c": 2.0}, output={"animation": "a.png", "fps": 0})
+    p = tmp_path / "bad.toml"
+    p.write_text(toml(d))
+    code, _, se = run_cli(["validate", str(p)], capsys)
+    assert code == 2 and len(se.strip().splitlines()) == 1
+    assert "sheet.r_c" in se and "output.fps" in se and "output.animation" in se
+
+
+def test_singular_push_step(capsys):
+    code, so, _ = run_cli(["validate", str(SCENARIOS / "restick_staircase.toml")], capsys)
+    assert code == 0 and "1 push step " in so
+
+
+def test_hookean_beyond_validity_validates_then_stops_with_one_line(tmp_path, capsys):
+    d = base_scene(
+        sheet={"r_c": 0.2},
+        material={"model": "hookean"},
+        push={"dt": 0.02, "steps": [{"ramp_to": 0.5, "duration": 1.0}]},
+    )
+    p = tmp_path / "h.toml"
+    p.write_text(toml(d))
+    assert run_cli(["validate", str(p)], capsys)[0] == 0
+    code, so, se = run_cli(["run", str(p), "--out", str(tmp_path / "o")], capsys)
+    assert code == 1 and len(se.strip().splitlines()) == 1 and "neo-hookean" in se
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["stop_reason"] == "not realizable" and s["error"]
+    assert (tmp_path / "o" / "timeseries.csv").exists()
+
+
+def test_progress_bar_on_a_terminal(capsys):
+    from ctrt_sim import _progress, scene_from_dict, simulate
+
+    _progress.enable(True)
+    try:
+        simulate(scene_from_dict(base_scene()))
+    finally:
+        _progress.enable(False)
+    err = capsys.readouterr().err
+    assert "steps" in err and "elapsed" in err
+    simulate(scene_from_dict(base_scene()))
+    assert capsys.readouterr().err == ""

@@ -67,7 +67,7 @@ def test_error_hierarchy():
 def test_mid_run_failure_stops_with_a_message_and_keeps_the_series(monkeypatch, tmp_path):
     import importlib
 
-    simmod = importlib.import_module("ctrt_sim.sim.stepper")  # the module, not cs.simulate
+    simmod = importlib.import_module("ctrt_sim.sim._sheet")  # where the stepper solves
 
     real = simmod.equilibrium
     calls = {"n": 0}
@@ -81,7 +81,7 @@ def test_mid_run_failure_stops_with_a_message_and_keeps_the_series(monkeypatch, 
     monkeypatch.setattr(simmod, "equilibrium", flaky)
     res = simulate(scene_from_dict(base_scene()))
     assert res.stop_reason == "error"
-    assert "t = " in res.error and "r_c = " in res.error and "output step" in res.error
+    assert "t = " in res.error and "r_c = " in res.error and "output row" in res.error
     assert "injected" in res.error
     assert len(res.rows) == 29  # everything up to the failure is kept
     write_run(res, tmp_path)

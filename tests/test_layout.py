@@ -20,6 +20,7 @@ RANK = {
     "_version": 0,
     "_progress": 0,
     "_resources": 0,
+    "_report": 6,
     "model": 1,
     "sim": 2,
     "output": 3,

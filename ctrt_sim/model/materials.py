@@ -296,7 +296,8 @@ def get_material(material: str | Material = "neo-hookean", **params) -> Material
     Parameters
     ----------
     material : str or Material
-        ``hookean``, ``neo-hookean``, ``mooney-rivlin`` or ``gent``, or a
+        ``hookean``, ``neo-hookean``, ``mooney-rivlin`` or ``gent``, also written with
+        its parameters as ctrt-sim prints it (``"gent(J_m=20)"``), or a
         :class:`Material` (returned as it is).
     **params
         The model's parameters: ``C01_over_C10`` (Mooney-Rivlin, default 0.1),
@@ -315,6 +316,13 @@ def get_material(material: str | Material = "neo-hookean", **params) -> Material
         if params:
             raise InputError("material parameters given with a material object")
         return material
+    if isinstance(material, str) and "(" in material:  # as printed: "gent(J_m=20)"
+        from .catalog import parse_material
+
+        material, inline = parse_material(material)
+        if set(inline) & set(params):
+            raise InputError(f"material {material!r}: a parameter given twice", key="material")
+        params = {**inline, **params}
     key = str(material).strip().lower()
     if key not in MATERIALS:
         raise InputError(f"material = {material!r}: must be one of {', '.join(MATERIALS)}")

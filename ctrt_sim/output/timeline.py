@@ -69,25 +69,37 @@ def _series(aT, ar, am, d):
     am.set(ylim=(0, 2.2 * d["mu_s"]), ylabel=r"$\mu_c$ (critical friction)", xlabel=r"$t$ (s)")
 
 
+EVENT_WORDS = {
+    "slip_start": "slip starts",
+    "restick": "re-sticks",
+    "ejection": "coin ejected",
+    "back_slip": "back-slip",
+    "creep_start": "creep starts",
+    "creep_end": "creep ends",
+}
+MAX_EVENTS_LISTED = 14
+
+
 def _events(aT, ar, am, d, t_end):
-    ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
-    for i, ev in enumerate(d["events"]):
+    """Each event a vertical line, numbered at the top of the push panel."""
+    for i, ev in enumerate(d["events"], start=1):
         c = EVENT_COLOR.get(ev["kind"], "0.3")
         for ax in (aT, ar, am):
-            ax.axvline(ev["t"], color=c, lw=1.0, ls=(0, (4, 2 + 2 * i)), alpha=0.8)
-        side = "right" if i % 2 == 0 else "left"
-        ar.text(
-            ev["t"] + (-0.01 if side == "right" else 0.01) * t_end,
-            0.95 - 0.3 * (i // 2),
-            f"{ev['kind'].replace('_', ' ')}\nt = {ev['t']:.4f} s\n"
-            + rf"$T_{{ext}}$ = {ev['T_ext']:.4f} $T_0$"
-            + f"\n$r_c$ = {ev['r_c']:.4f}",
-            transform=ar.get_xaxis_transform(),
-            ha=side,
-            va="top",
-            fontsize=7.5,
-            color=c,
-        )
+            ax.axvline(ev["t"], color=c, lw=0.9, ls="--", alpha=0.8)
+        if i <= MAX_EVENTS_LISTED or i > len(d["events"]) - 3:
+            aT.annotate(
+                str(i),
+                (ev["t"], 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 2 + 9 * ((i - 1) % 3)),
+                textcoords="offset points",
+                ha="center",
+                va="bottom",
+                fontsize=7.5,
+                color=c,
+                weight="bold",
+            )
+    ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
     for ax in (aT, ar, am):
         if ej:
             ax.axvspan(ej[0]["t"], t_end, color="0.85", alpha=0.5, lw=0)
@@ -97,31 +109,77 @@ def _events(aT, ar, am, d, t_end):
     if ej:
         ar.text(
             0.5 * (ej[0]["t"] + t_end),
-            0.35,
+            0.06,
             "coin ejected:\nno pocket",
             transform=ar.get_xaxis_transform(),
             ha="center",
+            va="bottom",
             fontsize=8,
             color="0.35",
         )
 
 
+def _event_list(ax, d):
+    """The events as a numbered list (the first and last ones when there are many)."""
+    ax.axis("off")
+    ev = list(enumerate(d["events"], start=1))
+    if len(ev) > MAX_EVENTS_LISTED:
+        ev = ev[: MAX_EVENTS_LISTED - 3] + [None] + ev[-3:]
+    lines = (
+        ["  #      t (s)  event            T_ext/T0     r_c"]
+        if ev
+        else ["no events: the pocket held"]
+    )
+    for item in ev:
+        if item is None:
+            lines.append(f"   ... {len(d['events']) - MAX_EVENTS_LISTED + 1} more ...")
+            continue
+        i, e = item
+        lines.append(
+            f"{i:>3}  {e['t']:9.4f}  {EVENT_WORDS.get(e['kind'], e['kind']):<13}"
+            f"  {e['T_ext']:.4f}  {e['r_c']:.4f}"
+        )
+    lines.append(f"outcome: {d['stop_reason']}")
+    ax.text(
+        0.0,
+        1.0,
+        "\n".join(lines),
+        transform=ax.transAxes,
+        va="top",
+        ha="left",
+        fontsize=8,
+        family="monospace",
+    )
+
+
 def _slip_panel(ac, d):
-    """The slip itself: ``mu_c`` against ``r_c`` while the rubber slides round the edge."""
-    slip = (d["phase"] == "slip") & np.isfinite(d["mu_c"])
-    if not slip.any():
+    """The slip and creep themselves: ``mu_c`` against ``r_c`` while the rubber slides."""
+    fin = np.isfinite(d["mu_c"])
+    slip, creep = (d["phase"] == "slip") & fin, (d["phase"] == "creep") & fin
+    if not (slip.any() or creep.any()):
         ac.axis("off")
         ac.text(0.5, 0.5, "no slip in this push", ha="center", transform=ac.transAxes)
         return
-    ac.plot(
-        d["r_c"][slip],
-        d["mu_c"][slip],
-        ".-",
-        color="tab:green",
-        lw=1.4,
-        ms=3,
-        label=r"$\mu_c$ during slip",
-    )
+    if creep.any():
+        ac.plot(
+            d["r_c"][creep],
+            d["mu_c"][creep],
+            "o",
+            color="tab:orange",
+            ms=4,
+            zorder=3,
+            label=r"$\mu_c$ while creeping",
+        )
+    if slip.any():
+        ac.plot(
+            d["r_c"][slip],
+            d["mu_c"][slip],
+            ".",
+            color="tab:green",
+            ms=4,
+            zorder=3,
+            label=r"$\mu_c$ while slipping",
+        )
     for kw in _mu_lines(d).values():
         ac.axhline(**kw)
     ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
@@ -133,13 +191,15 @@ def _slip_panel(ac, d):
             ls=(0, (4, 2)),
             label=r"ejection: $T_{ext} = T_{max}(r_c)$",
         )
-    frozen = np.ptp(d["t"][slip]) < 1e-9
-    sub = f"\n(quasi-static, at frozen $T_{{ext}}$ = {d['T_ext'][slip][0]:.4f} $T_0$)"
-    ac.set_title("the slip cascade" + (sub if frozen else ""), fontsize=10)
+    sub = ""
+    if slip.any() and np.ptp(d["t"][slip]) < 1e-9:
+        sub = f"\n(quasi-static, at frozen $T_{{ext}}$ = {d['T_ext'][slip][0]:.4f} $T_0$)"
+    ac.set_title("the rubber sliding over the coin's edge" + sub, fontsize=9.5)
+    top = np.nanmax(d["mu_c"][slip | creep])
     ac.set(
         xlabel=r"$r_c$ (material radius at coin edge)",
         ylabel=r"$\mu_c$",
-        ylim=(0, 1.08 * np.nanmax(d["mu_c"][slip])),
+        ylim=(0, min(1.08 * top, 3.0 * d["mu_s"])),
     )
     ac.legend(fontsize=7.5, loc="upper left")
     ac.grid(alpha=0.3)
@@ -147,10 +207,12 @@ def _slip_panel(ac, d):
 
 def build_timeline(d, note: str | None = None):
     """The timeline figure of :func:`timeline_data`; ``note`` is the caption."""
+    from pathlib import Path
+
     fig = figure(size=(12, 7.6))[0]
     fig.clear()
-    axd = fig.subplot_mosaic([["T", "casc"], ["rc", "casc"], ["mu", "casc"]], width_ratios=(2.1, 1))
-    aT, ar, am, ac = axd["T"], axd["rc"], axd["mu"], axd["casc"]
+    axd = fig.subplot_mosaic([["T", "casc"], ["rc", "casc"], ["mu", "list"]], width_ratios=(1.9, 1))
+    aT, ar, am = axd["T"], axd["rc"], axd["mu"]
     ar.sharex(aT)
     am.sharex(aT)
     for ax in (aT, ar):
@@ -158,7 +220,12 @@ def build_timeline(d, note: str | None = None):
     t_end = max(float(d["push_t"][-1]), float(np.nanmax(d["t"])))
     _series(aT, ar, am, d)
     _events(aT, ar, am, d, t_end)
-    _slip_panel(ac, d)
-    fig.suptitle(f"Simulated push: {d['name']} ({d['material']}, $r_c$ = {d['r_c0']:g} at rest)")
-    caption(fig, note or f"simulated push of {d['source']}; outcome: {d['stop_reason']}")
+    _slip_panel(axd["casc"], d)
+    _event_list(axd["list"], d)
+    fig.suptitle(
+        f"Simulated push: {d['name']}\n{d['material']}, $r_c$ = {d['r_c0']:g} at rest, "
+        f"$\\mu_s$ = {d['mu_s']:g}, $\\mu_k$ = {d['mu_k']:g}",
+        fontsize=11,
+    )
+    caption(fig, note or f"simulated push of {Path(d['source']).name}; numbers mark events")
     return fig

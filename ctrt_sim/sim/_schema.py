@@ -14,6 +14,7 @@ from pathlib import Path
 
 from .._checks import RTOL_RANGE, fmt, suggest
 from ..errors import SceneError
+from ..model.catalog import CATALOG
 
 MAX_OUTPUT_STEPS = 200_000
 MAX_PUSH_STEPS = 1_000
@@ -49,7 +50,8 @@ SCHEMA: dict[str, dict[str, tuple]] = {
     "solver": {"rtol": ("num", False, ("range", *RTOL_RANGE))},
 }
 REQUIRED_TABLES = ("sheet", "friction", "push")
-MODEL_PARAMS = {"mooney-rivlin": ("C01_over_C10",), "gent": ("J_m",)}
+SWEEP_TABLES = ("sweep", "grid", "map")
+MODEL_PARAMS = {e.name: tuple(p.name for p in e.parameters) for e in CATALOG.values()}
 STEP_KEYS = ("ramp_to", "duration", "hold")
 
 
@@ -201,6 +203,27 @@ def check_tables(raw: dict, probs: Problems) -> dict[str, dict]:
                 f"[{t}]", f"[{t}]: missing table (a scene needs [sheet], [friction] and [push])"
             )
     return vals
+
+
+def kind_of(raw: dict) -> str | None:
+    """``"scene"`` or ``"sweep"`` by the tables a file has (None if neither)."""
+    if any(t in raw for t in SWEEP_TABLES):
+        return "sweep"
+    if any(t in raw for t in REQUIRED_TABLES):
+        return "scene"
+    return None
+
+
+def check_kind(raw: dict, path, want: str) -> None:
+    """A one-line :class:`SceneError` when a file of the other kind is given."""
+    got = kind_of(raw)
+    if got is not None and got != want and isinstance(raw, dict):
+        tables = ", ".join(f"[{t}]" for t in raw if t in SWEEP_TABLES + REQUIRED_TABLES)
+        cmd = "ctrt-sim sweep" if got == "sweep" else "ctrt-sim run"
+        raise SceneError(
+            f"{path}: is a {got} file (it has {tables}), not a {want} file: use `{cmd} {path}`",
+            source=str(path),
+        )
 
 
 def read_toml(path, what: str = "scene") -> dict:

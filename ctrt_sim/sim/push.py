@@ -37,32 +37,41 @@ class Segment:
 
 @dataclass(frozen=True)
 class Push:
-    """A push profile; ``segments`` cover ``[0, duration]`` in order."""
+    """A push profile; ``segments`` cover ``[0, duration]`` in order.
+
+    ``steps`` and ``start`` are the scene's own description (kept to echo it).
+    """
 
     segments: tuple[Segment, ...]
+    steps: tuple = ()
+    start: float = 0.0
 
     @classmethod
     def from_steps(cls, steps, start: float = 0.0) -> Push:
         """Build from step dicts (already validated: see :mod:`ctrt_sim.sim.scene`)."""
         t, T = 0.0, float(start)
-        segs = []
+        segs, norm = [], []
         for i, st in enumerate(steps):
             if "hold" in st:
                 d = float(st["hold"])
                 segs.append(Segment(t, t + d, T, T, i))
+                norm.append({"hold": d})
             else:
                 d, T1 = float(st["duration"]), float(st["ramp_to"])
                 segs.append(Segment(t, t + d, T, T1, i))
+                norm.append({"ramp_to": T1, "duration": d})
                 T = T1
             t += d
-        return cls(tuple(segs))
+        return cls(tuple(segs), tuple(norm), float(start))
 
     @property
     def duration(self) -> float:
+        """Length of the push (s)."""
         return self.segments[-1].t1
 
     @property
     def peak(self) -> float:
+        """Largest edge tension of the push (T0)."""
         return max(max(s.T_start, s.T_end) for s in self.segments)
 
     def _index(self, t: float) -> int:
@@ -93,5 +102,38 @@ class Push:
                 return a + (level - Ta) / (Tb - Ta) * (b - a)
         return None
 
+    def first_exceed(self, level: float, t_from: float) -> float | None:
+        """The instant the push first rises above ``level`` at or after ``t_from``:
+        ``inf {t >= t_from : T_ext(t) > level}``, exactly (linear inversion), or ``None``.
+
+        This is the slip onset for a release tension ``level``: the capstan holds while
+        ``T_ext <= level``, so a hold exactly at the level does not slip, and a rise
+        from it slips at once.
+        """
+        for s in self.segments[self._index_after(t_from) :]:
+            a = max(s.t0, t_from)
+            Ta, Tb = s.value(a), s.T_end
+            if Ta > level:
+                return a
+            if Tb > level:
+                return a + (level - Ta) / (Tb - Ta) * (s.t1 - a)
+        return None
+
+    def rise_end(self, t: float) -> float:
+        """End of the stretch of rising segments that starts at ``t`` (``t`` itself if the
+        push does not rise just after ``t``)."""
+        end = t
+        for s in self.segments[self._index_after(t) :]:
+            if not s.T_end > s.T_start:
+                break
+            end = s.t1
+        return end
+
+    def _index_after(self, t: float) -> int:
+        """Index of the segment just after ``t`` (at a boundary: the one starting there)."""
+        ends = [s.t1 for s in self.segments]
+        return min(bisect.bisect_right(ends, t), len(self.segments) - 1)
+
     def breakpoints(self) -> list[float]:
+        """Segment boundaries (s), from 0 to the duration."""
         return [0.0] + [s.t1 for s in self.segments]

@@ -14,7 +14,8 @@ from .scene import Scene
 
 COLUMNS = ["t_s", "step", "T_ext_T0", "r_c", "r_h", "R_h", "mu_c", "phase"]
 UNIT_COLUMNS = ["T_ext_N_per_m", "edge_force_N"]
-EVENT_KINDS = ("slip_start", "restick", "ejection", "back_slip")
+EVENT_KINDS = ("slip_start", "restick", "ejection", "back_slip", "creep_start", "creep_end")
+PHASES = ("stick", "slip", "creep", "ejected")
 
 
 @dataclass(frozen=True)
@@ -85,6 +86,10 @@ class Result:
         """The first event of ``kind``, or None."""
         return next((e for e in self.events if e.kind == kind), None)
 
+    def count(self, kind: str) -> int:
+        """How many events of ``kind``."""
+        return sum(1 for e in self.events if e.kind == kind)
+
     @property
     def columns(self) -> list[str]:
         """The CSV columns of this run."""
@@ -113,6 +118,8 @@ class Result:
             "stop_reason": self.stop_reason,
             "error": self.error,
             "n_rows": len(self.rows),
+            "event_counts": {k: n for k in EVENT_KINDS if (n := self.count(k))},
+            "inputs": sc.inputs(),
         }
         if sc.units:
             T0 = sc.units.T0_N_per_m
@@ -134,4 +141,5 @@ class Result:
 
 
 def _cell(v):
-    return repr(v) if isinstance(v, float) else v
+    """A CSV cell: floats (numpy's too) as their shortest round-trip text."""
+    return repr(float(v)) if isinstance(v, float) else v

@@ -10,15 +10,23 @@ are examples.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from .._checks import R_M_DEFAULT, fmt, suggest
 from ..errors import CtrtError, SceneError
 from ..model import capstan
+from ..model.catalog import material_parameters, parse_material
 from ..model.equilibrium import equilibrium
 from ..model.materials import MATERIALS, Material, get_material
-from ._schema import MAX_OUTPUT_STEPS, MODEL_PARAMS, Problems, check_tables, read_toml
+from ._schema import (
+    MAX_OUTPUT_STEPS,
+    MODEL_PARAMS,
+    Problems,
+    check_kind,
+    check_tables,
+    read_toml,
+)
 from .push import Push
 
 DEFAULT_RTOL = 1e-8
@@ -100,6 +108,30 @@ class Scene:
     path: str | None = None
     raw: dict = field(default_factory=dict, repr=False, compare=False)
 
+    def inputs(self) -> dict:
+        """The whole normalised scene as plain data: what :func:`scene_from_dict` reads,
+        defaults filled in, so a run can be reproduced from it alone."""
+        mat = {"model": self.material.name, **material_parameters(self.material)}
+        d = {
+            "scene": {"name": self.name},
+            "sheet": {"r_c": self.r_c, "r_m": self.r_m},
+            "material": mat,
+            "friction": {"static": self.mu_s, "kinetic": self.mu_k},
+            "push": {
+                "dt": self.dt,
+                "start": self.push.start,
+                "steps": [dict(s) for s in self.push.steps],
+            },
+            "solver": {"rtol": self.rtol},
+        }
+        if self.drag is not None:
+            d["slip"] = {"drag": self.drag}
+        if self.units is not None:
+            d["units"] = {k: v for k, v in asdict(self.units).items() if v is not None}
+        if self.output is not None:
+            d["output"] = {k: v for k, v in asdict(self.output).items() if v is not None}
+        return d
+
 
 def load_scene(path) -> Scene:
     """Read and validate a scene file.
@@ -119,12 +151,25 @@ def load_scene(path) -> Scene:
         One line naming the file, every key at fault and what is allowed.
     """
     path = Path(path)
-    return scene_from_dict(read_toml(path), source=str(path))
+    raw = read_toml(path)
+    check_kind(raw, path, "scene")
+    return scene_from_dict(raw, source=str(path))
 
 
 def _material(vals, probs):
     mat_t = vals.get("material", {})
     model = mat_t.get("model", "neo-hookean")
+    params = {k: v for k, v in mat_t.items() if k != "model"}
+    if "(" in model:  # written as ctrt-sim prints it: "gent(J_m=20)"
+        try:
+            model, inline = parse_material(model)
+        except CtrtError as e:
+            probs.add("material.model", f"material.model = {fmt(mat_t['model'])}: {e}")
+            return None
+        both = sorted(set(inline) & set(params))
+        if both:
+            probs.add("material.model", f"material.model: {', '.join(both)} given twice")
+        params = {**inline, **params}
     if model not in MATERIALS:
         probs.add(
             "material.model",
@@ -132,7 +177,6 @@ def _material(vals, probs):
             f"{suggest(model, MATERIALS)}",
         )
         return None
-    params = {k: v for k, v in mat_t.items() if k != "model"}
     bad = [k for k in params if k not in MODEL_PARAMS.get(model, ())]
     for k in bad:
         probs.add(f"material.{k}", f"material.{k}: not a parameter of model '{model}'")
@@ -178,23 +222,24 @@ def _output(vals, probs):
     if out is None:
         return None
     anim = out.get("animation")
-    if anim is not None:
-        if Path(anim).suffix.lower() not in (".gif", ".mp4"):
-            probs.add(
-                "output.animation", f"output.animation = {fmt(anim)}: must end in .gif or .mp4"
-            )
-        elif Path(anim).is_absolute() or ".." in Path(anim).parts or Path(anim).name != anim:
-            probs.add(
-                "output.animation",
-                f"output.animation = {fmt(anim)}: must be a plain file name "
-                "(it is written inside the output folder)",
-            )
+    why = None if anim is None else animation_problem(anim)
+    if why:
+        probs.add("output.animation", f"output.animation = {fmt(anim)}: {why}")
     csv = out.get("csv", DEFAULT_CSV)
     if Path(csv).name != csv or not csv.endswith(".csv"):
         probs.add(
             "output.csv", f"output.csv = {fmt(csv)}: must be a plain file name ending in .csv"
         )
     return Output(anim, out.get("fps", DEFAULT_FPS), csv)
+
+
+def animation_problem(name: str) -> str | None:
+    """What is wrong with an animation file name (None: fine)."""
+    if Path(name).suffix.lower() not in (".gif", ".mp4"):
+        return "must end in .gif or .mp4"
+    if Path(name).is_absolute() or ".." in Path(name).parts or Path(name).name != name:
+        return "must be a plain file name (it is written inside the output folder)"
+    return None
 
 
 def _units(vals):

@@ -1,194 +1,354 @@
-"""The push simulator: quasi-static time stepping with stick-slip events.
+"""The push simulator: quasi-static time stepping with exact stick-slip events.
 
-Stick: ``r_c`` frozen; each output step solves the equilibrium at
-``(r_c, T_ext(t))`` (warm-started from the previous step) and the capstan
-criterion ``mu_c <= mu_s``. Onset: since ``mu_c`` rises with ``T_ext``, it
-happens exactly when ``T_ext(t)`` reaches ``release_tension(r_c, mu_s)``;
-that time is found by inverting the linear push segment, independent of
-``dt``. Slip: the quasi-static cascade (:mod:`ctrt_sim.sim.cascade`) at frozen
-``T_ext``, or, with ``[slip] drag``, the rate-dependent DAE (:mod:`ctrt_sim.sim.slip`)
-while the push goes on. Units: s, coin radii, T0 = 4 G h0.
+The run is a sequence of phases, each ended by an event found exactly (never at
+an output sample, so event times do not depend on ``dt``):
+
+- **stick**: ``r_c`` frozen; the rubber holds while ``T_ext(t) <= T_release(r_c)``
+  (``mu_c`` rises with ``T_ext``). The onset is the first instant the push
+  profile rises above the release tension (linear inversion of the segment).
+- **slip** (quasi-static, :mod:`ctrt_sim.sim.cascade`): at frozen ``T_ext``, ``r_c``
+  runs to the first re-stick (``mu_c`` falls to ``mu_k``) or to the ejection
+  (``T_max(r_c) = T_ext``); with ``[slip] drag`` the rate-dependent DAE
+  (:mod:`ctrt_sim.sim.slip`) runs instead, while the push goes on.
+- **creep** (:mod:`ctrt_sim.sim.creep`): on a falling branch of ``mu_c(r_c)`` a slip
+  that stops within :data:`DR_MERGE` of where it started is creep: ``r_c``
+  follows ``mu_c(r_c, T_ext(t)) = mu_s`` while the push rises, until the push
+  stops rising (``creep_end``) or the least ``mu_c`` along ``r_c`` reaches ``mu_k``
+  (the creep runs away: ``slip_start``, then the slip).
+
+Events: ``slip_start``, ``restick``, ``ejection``, ``back_slip``, ``creep_start``,
+``creep_end``. Units: s, coin radii, T0 = 4 G h0.
 """
 
 from __future__ import annotations
 
 import math
 
-from ..errors import CannotHoldError, CtrtError, NoEquilibriumError
+from .. import _progress
+from ..errors import (
+    BeyondLimitError,
+    CannotHoldError,
+    CtrtError,
+    NotRealizableError,
+    SolverError,
+)
 from ..model import capstan
-from ..model.equilibrium import T_max, equilibrium, release_state
-from .cascade import run_cascade
+from . import cascade, creep
+from ._sheet import Sheet
 from .result import Event, Result
 from .scene import Scene
+
+DR_MERGE = 1e-3  # slips that move r_c by less than this are creep (bounds the event count)
+N_SUB = 40  # sub-states drawn through a long slip
+DR_DRAW = 0.05  # a slip this long in r_c gets all N_SUB sub-states; shorter ones fewer
+T_TIE = 1e-12  # T_ext this close to the release tension is the release tension
+MODEL_LIMIT = "not realizable"
+MAX_PHASES = 100_000  # a guard: every phase ends at an event that moves time or r_c on
 
 
 class Stepper:
     """Runs one scene. Holds the stepping state; the physics lives in pure functions."""
 
-    def __init__(self, scene: Scene, n_sub: int = 40):
-        self.sc = scene
-        self.n_sub = n_sub
-        self.kw = dict(material=scene.material, r_m=scene.r_m, rtol=scene.rtol)
+    def __init__(self, scene: Scene, n_sub: int = N_SUB):
+        self.sc, self.n_sub = scene, n_sub
+        self.push = scene.push
+        self.sheet = Sheet(scene)
         self.res = Result(scene)
         self.q = None
+        n = max(1, math.ceil(self.push.duration / scene.dt - 1e-9))
+        self.times = [min(k * scene.dt, self.push.duration) for k in range(n + 1)]
+        self.bar = _progress.bar(scene.name, len(self.times), "steps")
 
-    # -- helpers -----------------------------------------------------------------
-    def solve(self, r_c, T):
-        e = equilibrium(r_c, T, q_guess=self.q, **self.kw)
-        self.q = e.q
-        return e
-
+    # -- records ---------------------------------------------------------------------------
     def row(self, t, T, r_c, e, phase):
+        """One row of the time series (``e`` the state, None after ejection)."""
         sc = self.sc
         r = {
-            "t_s": t,
+            "t_s": float(t),
             "step": sc.push.step_at(t),
-            "T_ext_T0": T,
-            "r_c": r_c,
-            "r_h": None if e is None else e.r_h,
-            "R_h": None if e is None else e.R_h,
-            "mu_c": None if e is None else e.mu_c,
+            "T_ext_T0": float(T),
+            "r_c": float(r_c),
+            "r_h": None if e is None else float(e.r_h),
+            "R_h": None if e is None else float(e.R_h),
+            "mu_c": None if e is None else float(e.mu_c),
             "phase": phase,
         }
         if sc.units:
             T0 = sc.units.T0_N_per_m
-            r["T_ext_N_per_m"] = T * T0
-            if e is None:
-                r["edge_force_N"] = None
-            else:  # total radial pull on the held edge: T_ext * 2 pi R(r_m)
-                r["edge_force_N"] = capstan.edge_force_N(
-                    T, T0, e.rim_radius(), sc.units.coin_radius_mm
-                )
+            r["T_ext_N_per_m"] = float(T) * T0
+            r["edge_force_N"] = (
+                None
+                if e is None
+                else capstan.edge_force_N(T, T0, e.rim_radius(), sc.units.coin_radius_mm)
+            )
         self.res.rows.append(r)
         self.res.states.append(e)
+        if phase in ("stick", "creep"):  # one output step done
+            self.bar.update()
 
     def event(self, kind, t, T, r_c, note=""):
-        self.res.events.append(Event(kind, t, T, r_c, note))
+        self.res.events.append(Event(kind, float(t), float(T), float(r_c), note))
 
-    def release(self, r_c):
-        """Release tension at ``r_c``, or None if the pocket cannot hold at rest."""
-        try:
-            return release_state(r_c, self.sc.mu_s, **self.kw).T_ext
-        except CannotHoldError:
-            return None
+    def solve(self, r_c, T):
+        """The state at ``(r_c, T)``, warm-started from the previous one."""
+        e = self.sheet.state(r_c, T, q_guess=self.q)
+        self.q = e.q
+        return e
 
-    # -- the run -----------------------------------------------------------------
+    def out_times(self, t0, t1, first=False, last=False):
+        """Output times in ``(t0, t1)``, with ``t0`` when ``first`` and ``t1`` when ``last``."""
+        ts = [t for t in self.times if t0 < t < t1 or (first and t == t0 < t1)]
+        if last and (not ts or ts[-1] < t1):
+            ts.append(t1)
+        return ts
+
+    # -- the run ---------------------------------------------------------------------------
     def run(self) -> Result:
-        sc, res = self.sc, self.res
-        push = sc.push
-        n = max(1, math.ceil(push.duration / sc.dt - 1e-9))
-        times = [min(k * sc.dt, push.duration) for k in range(n + 1)]
-        r_c = sc.r_c
-        T_rel = self.release(r_c)
-        t_prev = 0.0
-        k = 0
+        res = self.res
         try:
-            while k < len(times):
-                t = times[k]
-                T = push.T_ext(t)
-                if T_rel is None or T >= T_rel:
-                    # slip onset: the exact instant the capstan limit is reached
-                    if T_rel is None:
-                        t_on, T_on = t_prev, push.T_ext(t_prev)
-                        note = "the pocket cannot hold even at rest (mu_c > mu_s at t = 0)"
-                    else:
-                        t_on, T_on = push.first_reach(T_rel, t_prev, t), T_rel
-                        note = "mu_c reached mu_s"
-                    self.event("slip_start", t_on, T_on, r_c, note)
-                    r_c, k, t_prev, ended = self.slip(t_on, T_on, r_c, times, k)
-                    if ended:
-                        return res
-                    T_rel = self.release(r_c)
-                    continue
-                e = self.solve(r_c, T)
-                if e.mu_c < -sc.mu_s:  # bottom tension wins: back-slip
-                    self.event("back_slip", t, T, r_c, "T_bottom > T_top exp(pi mu_s)")
-                    r_c = self.cascade(t, T, r_c, direction=-1)
-                    T_rel = self.release(r_c)
-                    continue
-                self.row(t, T, r_c, e, "stick")
-                t_prev = t
-                k += 1
+            self._loop()
+        except (NotRealizableError, BeyondLimitError) as err:
+            res.stop_reason = MODEL_LIMIT
+            res.error = f"{self._stop_where()}: {err}; {_instead(err, self.sc)}"
         except CtrtError as err:
-            t = times[min(k, len(times) - 1)]
-            res.error = (
-                f"solve failed at t = {t:.6g} s (output step {k}, push step "
-                f"{push.step_at(t)}), r_c = {r_c:.6g}, T_ext = {push.T_ext(t):.6g} T0: {err}"
-            )
             res.stop_reason = "error"
+            res.error = f"solve failed {self._stop_where()}: {err}"
+        finally:
+            self.bar.close()
         return res
 
-    def slip(self, t_on, T_on, r_c, times, k):
-        """Handle one slip from its onset; returns ``(r_c, next k, t_end, run ended?)``."""
+    def _stop_where(self):
+        last = self.res.rows[-1] if self.res.rows else None
+        if last is None:
+            return f"at t = 0 s, r_c = {self.sc.r_c:.6g}"
+        return (
+            f"after t = {last['t_s']:.6g} s (output row {len(self.res.rows)}, push step "
+            f"{last['step']}), r_c = {last['r_c']:.6g}, T_ext = {last['T_ext_T0']:.6g} T0"
+        )
+
+    def _loop(self):
+        t, r_c, mode, level = 0.0, self.sc.r_c, "stick", None
+        first = True
+        for _ in range(MAX_PHASES):
+            if mode == "end":
+                return
+            if mode == "stick":
+                t, r_c, mode, level = self._stick(t, r_c, level, first)
+            else:
+                t, r_c, mode, level = self._creep(t, r_c)
+            first = False
+        raise SolverError(f"more than {MAX_PHASES} stick, slip and creep phases")
+
+    # -- stick -----------------------------------------------------------------------------
+    def _release(self, r_c):
+        """``(release tension or None, limit or None)``: None when the pocket cannot hold
+        at rest; a limit when the state at release is not realizable (the run stops there)."""
+        try:
+            return self.sheet.release(r_c, self.sc.mu_s), None
+        except CannotHoldError:
+            return None, None
+        except NotRealizableError:
+            return math.inf, self.sheet.valid_limit(r_c)
+
+    def _stick(self, t0, r_c, level, first):
+        push = self.push
+        limit = None
+        if level is None:
+            level, limit = self._release(r_c)
+        if level is None:  # cannot hold even at rest: slips at once
+            t_on, note = t0, "the pocket cannot hold even at rest (mu_c > mu_s at T_ext = 0)"
+        else:
+            t_on, note = push.first_exceed(min(level, limit or math.inf), t0), "mu_c reached mu_s"
+        t_stop = push.duration if t_on is None else t_on
+        for t in self.out_times(t0, t_stop, first=first, last=t_on is None):
+            e = self.solve(r_c, push.T_ext(t))
+            if e.mu_c < -self.sc.mu_s:  # the bottom tension wins: back-slip
+                return self._back_slip(t, push.T_ext(t), r_c)
+            self.row(t, push.T_ext(t), r_c, e, "stick")
+        if t_on is None:
+            self.res.stop_reason = "end of push"
+            return t_stop, r_c, "end", None
+        if limit is not None and level > limit:  # the model's limit comes first
+            raise NotRealizableError(
+                f"at r_c = {r_c:.6g} the fold is not realizable above T_ext = {limit:.6g} T0, "
+                "below the tension that would make it slip"
+            )
+        T_on = push.T_ext(t_on)
+        if level is not None and abs(T_on - level) <= T_TIE * max(1.0, level):
+            T_on = level
+        if self.sc.drag is not None:
+            return self._rate_slip(t_on, T_on, r_c, note)
+        return self._slip(t_on, T_on, r_c, note)
+
+    def _back_slip(self, t, T, r_c):
+        self.event("back_slip", t, T, r_c, "T_bottom > T_top exp(pi mu_s)")
+        r_new = cascade.resolve_backward(r_c, lambda x: self.sheet.mu(x, T), self.sc.mu_k)
+        self.event("restick", t, T, r_new, "kinetic friction holds (mu_c = -mu_k)")
+        self.row(t, T, r_new, self.solve(r_new, T), "slip")
+        return t, r_new, "stick", None
+
+    # -- slip at frozen T_ext --------------------------------------------------------------
+    def _slip(self, t, T, r0, note, runaway=False):
+        """The quasi-static slip from ``r0`` at frozen ``T``; returns the next phase.
+
+        A ``runaway`` slip (from a creep whose least ``mu_c`` reached ``mu_k``) passes
+        that minimum: it cannot stop where it started, nor at a minimum touching ``mu_k``.
+        """
         sc = self.sc
-        if sc.drag is None:
-            r_new = self.cascade(t_on, T_on, r_c, direction=+1)
-            return r_new, k, t_on, self.res.ejected
+        r_ej = self.sheet.ejection_r_c(T, r0)
+        if r_ej - r0 < DR_MERGE:  # T_ext has reached T_max: the fold vanishes under the push
+            return self._eject(
+                t,
+                T,
+                r_ej,
+                f"the fold vanished: T_ext reached T_max(r_c) "
+                f"= {T:.6g} T0 (mu_c <= mu_s until then)",
+            )
+        skip, margin = (DR_MERGE, cascade.MU_TIE) if runaway else (0.0, 0.0)
+        res = cascade.resolve_forward(
+            r0,
+            lambda x: self.sheet.mu(x, T),
+            r_ej,
+            sc.mu_k,
+            skip=skip,
+            margin=margin,
+            many=self.sheet.scanner(T),
+        )
+        if res.kind == "restick" and res.r_end - r0 < DR_MERGE:
+            self.event("creep_start", t, T, r0, f"{note}; mu_c falls as r_c grows: creep")
+            self.row(t, T, r0, self.solve(r0, T), "creep")
+            return t, r0, "creep", None
+        self.event("slip_start", t, T, r0, note)
+        self._draw_slip(t, T, r0, res.r_end, res.kind == "ejection")
+        if res.kind == "ejection":
+            return self._eject(t, T, r_ej, "no folded equilibrium left (T_ext >= T_max)")
+        self.event("restick", t, T, res.r_end, "kinetic friction holds (mu_c = mu_k)")
+        self.row(t, T, res.r_end, self.solve(res.r_end, T), "slip")
+        return t, res.r_end, "stick", None
+
+    def _draw_slip(self, t, T, r0, r1, to_ejection):
+        """Sub-states of a slip for drawing (chosen after the events are known)."""
+        n = max(3, min(self.n_sub, math.ceil(self.n_sub * (r1 - r0) / DR_DRAW)))
+        for x in cascade.draw_points(r0, r1, n):
+            try:
+                e = self.sheet.state(x, T)
+            except NotRealizableError:
+                raise
+            except CtrtError:  # a fold too thin to solve, just before the ejection
+                if to_ejection:
+                    break
+                raise
+            self.row(t, T, x, e, "slip")
+        self.q = None
+
+    def _eject(self, t, T, r_c, note):
+        self.event("ejection", t, T, r_c, note)
+        self.row(t, T, r_c, None, "ejected")
+        self.res.stop_reason = "ejection"
+        return t, r_c, "end", None
+
+    # -- creep -----------------------------------------------------------------------------
+    def _creep(self, t0, r_c):
+        """Creep from ``(t0, r_c)`` while the push rises; returns the next phase."""
+        push, sheet, sc = self.push, self.sheet, self.sc
+        t1 = push.rise_end(t0)
+        T0, T1 = push.T_ext(t0), push.T_ext(t1)
+
+        def g(T):  # the least mu_c beyond r_c, against mu_k: >= 0 means runaway
+            r_end = sheet.ejection_r_c(T, r_c)
+            return (
+                creep.least_mu(lambda x: sheet.mu(x, T), r_c, r_end, sheet.scanner(T))[1] - sc.mu_k
+            )
+
+        T_run = creep.runaway_tension(g, T0, T1) if t1 > t0 else None
+        t_stop = t1 if T_run is None else push.first_reach(T_run, t0, t1)
+        r_c = self._creep_rows(t0, t_stop, r_c)
+        if T_run is not None:
+            self.event(
+                "creep_end", t_stop, T_run, r_c, "runaway: the least mu_c along r_c reached mu_k"
+            )
+            note = "creep ran away: past the minimum of mu_c, slip feeds itself"
+            return self._slip(t_stop, T_run, r_c, note, runaway=True)
+        if t_stop >= push.duration:
+            self.res.stop_reason = "end of push (creeping)"
+            return t_stop, r_c, "end", None
+        self.event("creep_end", t_stop, T1, r_c, "the push stops rising")
+        return t_stop, r_c, "stick", T1
+
+    def _creep_rows(self, t0, t1, r_c):
+        """Rows of a creep on ``(t0, t1]``: ``r_c`` with ``mu_c(r_c, T_ext(t)) = mu_s``.
+
+        The last state (an event's) is found from the creep's start, not from the
+        previous output step, so that it does not depend on ``dt``.
+        """
+        push, sheet, mu_s = self.push, self.sheet, self.sc.mu_s
+        r_start, hi, past = r_c, None, [(push.T_ext(t0), r_c)]
+        for t in self.out_times(t0, t1, last=True):
+            T = push.T_ext(t)
+
+            def mu_r(x, T=T):
+                return sheet.mu(x, T)
+
+            lo, guess = (r_start, None) if t == t1 else (r_c, _extrapolate(past, T))
+            if t == t1 or hi is None or not mu_r(hi) < mu_s:
+                hi = creep.least_mu(mu_r, lo, sheet.ejection_r_c(T, lo), sheet.scanner(T))[0]
+            r_c = creep.creep_r_c(mu_r, lo, hi, mu_s, guess)
+            past.append((T, r_c))
+            self.row(t, T, r_c, self.solve(r_c, T), "creep")
+        return r_c
+
+    # -- rate-dependent slip ---------------------------------------------------------------
+    def _rate_slip(self, t_on, T_on, r_c, note):
         from .slip import rate_slip  # only scenes with [slip] pay for the DAE solver
 
-        out = rate_slip(sc, t_on, r_c, [t for t in times[k:] if t > t_on], self.kw)
+        self.event("slip_start", t_on, T_on, r_c, note)
+        kw = dict(self.sheet.kw)
+        out = rate_slip(self.sc, t_on, r_c, [t for t in self.times if t > t_on], kw)
         for t, T, rc, e in out.rows:
             self.row(t, T, rc, e, "slip")
-        k += sum(1 for t in times[k:] if t <= out.t)
         self.q = None
         if out.kind == "ejection":
-            self.event("ejection", out.t, out.T_ext, out.r_c, out.note)
-            self.row(out.t, out.T_ext, out.r_c, None, "ejected")
-            self.res.stop_reason = "ejection"
-            return out.r_c, k, out.t, True
+            return self._eject(out.t, out.T_ext, out.r_c, out.note)
         if out.kind == "restick":
             self.event("restick", out.t, out.T_ext, out.r_c, out.note)
-            return out.r_c, k, out.t, False
+            return out.t, out.r_c, "stick", None
         self.res.stop_reason = "end of push (still slipping)"
-        return out.r_c, k, out.t, True
-
-    def cascade(self, t, T, r_c, direction):
-        sc = self.sc
-        kw = self.kw
-
-        seen = {}
-
-        def mu_of(x):
-            try:
-                e = equilibrium(x, T, **kw)
-            except NoEquilibriumError:
-                return math.inf
-            if not e.valid:  # e.g. a Hookean fold with R' >= 0: no pocket to hold
-                return math.inf
-            seen[x] = e
-            return e.mu_c
-
-        def tmax_of(x):
-            return T_max(x, **kw)
-
-        c = run_cascade(r_c, T, mu_of, tmax_of, sc.mu_k, direction, self.n_sub)
-        for x, _ in c.states:
-            if x in seen:  # only realizable folds are shown
-                self.row(t, T, x, seen[x], "slip")
-        self.q = None
-        if c.kind == "ejection":
-            self.event("ejection", t, T, c.r_c, "no folded equilibrium left (T_ext >= T_max)")
-            self.row(t, T, c.r_c, None, "ejected")
-            self.res.stop_reason = "ejection"
-        else:
-            self.event("restick", t, T, c.r_c, "kinetic friction holds (|mu_c| <= mu_k)")
-        return c.r_c
+        return out.t, out.r_c, "end", None
 
 
-def simulate(scene: Scene, n_sub: int = 40) -> Result:
-    """Run a scene: stick, slip events, the cascade and the ejection.
+def _extrapolate(past, T):
+    """The next creep ``r_c`` guessed from the last two (``r_c(T)`` is smooth), or None."""
+    if len(past) < 2 or not past[-1][0] > past[-2][0]:
+        return None
+    (Ta, ra), (Tb, rb) = past[-2:]
+    return rb + (rb - ra) * (T - Tb) / (Tb - Ta)
+
+
+def _instead(err, scene) -> str:
+    """One line on what to use instead when the model's limit stops a run."""
+    if isinstance(err, BeyondLimitError):
+        return f"a stretch beyond the locking limit of {scene.material!r}: use a larger J_m"
+    return (
+        "the Hookean model does not hold at this stretch (paper Sect. 2.1.3): use "
+        'material.model = "neo-hookean" (or "mooney-rivlin") for r_c < 1/3'
+    )
+
+
+def simulate(scene: Scene, n_sub: int = N_SUB) -> Result:
+    """Run a scene: stick, slip and creep events, re-stick and ejection.
 
     Parameters
     ----------
     scene : Scene
         From :func:`ctrt_sim.load_scene` or :func:`ctrt_sim.scene_from_dict`.
     n_sub : int
-        Sub-states drawn through a quasi-static cascade.
+        Sub-states drawn through a long quasi-static slip (fewer through short ones).
 
     Returns
     -------
     Result
-        Events, time series and summary. A solve that fails mid-run stops the run
-        (``stop_reason = "error"``, ``error`` says where); nothing is raised.
+        Events, time series and summary. A run that cannot go on stops there and
+        says why (``stop_reason`` ``"error"`` or ``"not realizable"``, ``error`` the
+        message, the rows up to that point kept); nothing is raised.
     """
     return Stepper(scene, n_sub).run()

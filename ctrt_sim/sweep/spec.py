@@ -62,7 +62,7 @@ from .._checks import fmt as _fmt
 from .._checks import suggest as _suggest
 from ..errors import SceneError
 from ..model.materials import MATERIALS
-from ..sim._schema import MODEL_PARAMS, SCHEMA, Problems, check_value, read_toml
+from ..sim._schema import MODEL_PARAMS, SCHEMA, Problems, check_kind, check_value, read_toml
 from ..sim.scene import scene_from_dict
 from ._values import MAX_VALUES, range_values
 from .map import parse_map
@@ -274,6 +274,7 @@ def load_sweep(path) -> Sweep:
     """
     path = Path(path)
     raw = read_toml(path, "sweep")
+    check_kind(raw, path, "sweep")
     errs = Problems()
     _check_tables(raw, errs)
     errs.raise_if_any(str(path))

@@ -1,37 +1,98 @@
-"""The cascade as a pure function, on synthetic friction curves (incl. back-slip)."""
+"""The slip at frozen tension as pure functions, on synthetic friction curves: exact
+re-stick, ejection, a dip between scan samples, a minimum touching mu_k, back-slip."""
 
 import math
 
 import pytest
 
-from ctrt_sim.sim.cascade import R_C_MIN, ejection_r_c, run_cascade
+from ctrt_sim.sim.cascade import (
+    N_SCAN,
+    R_C_MIN,
+    draw_points,
+    ejection_r_c,
+    falling_at_start,
+    minimum,
+    resolve_backward,
+    resolve_forward,
+    scan,
+)
 
 
-def test_rising_mu_ejects_at_T_max_root():
-    def tmax(x):
-        return 1.0 - x  # falls with r_c
+def tmax(x):
+    return 1.0 - x  # falls with r_c
+
+
+def test_rising_mu_ejects_where_the_fold_vanishes():
+    r_end = ejection_r_c(0.3, 0.4, tmax)
+    assert r_end == pytest.approx(0.7, abs=1e-12)
+    assert ejection_r_c(0.7, 0.4, tmax) == 0.4  # already at T_max: no slip to make
 
     def mu(x):
-        return math.inf if tmax(x) <= 0.3 else 0.5 + (x - 0.4)
+        return 0.5 + (x - 0.4)
 
-    c = run_cascade(0.4, 0.3, mu, tmax, mu_k=0.45)
-    assert c.kind == "ejection" and c.r_c == pytest.approx(0.7, abs=1e-12)
-    mus = [m for _, m in c.states]
-    assert all(b > a for a, b in zip(mus, mus[1:], strict=False))
-    assert len(c.states) == 40
-    assert ejection_r_c(0.3, 0.4, tmax) == pytest.approx(0.7)
+    res = resolve_forward(0.4, mu, r_end, mu_k=0.45)
+    assert res.kind == "ejection" and res.r_end == r_end and res.r_min == 0.4
 
 
 def test_falling_mu_resticks_exactly_at_mu_k():
-    def tmax(x):
-        return 1.0 - x
-
     def mu(x):
         return 0.6 - 2.0 * (x - 0.4)
 
-    c = run_cascade(0.4, 0.3, mu, tmax, mu_k=0.45)
-    assert c.kind == "restick"
-    assert c.r_c == pytest.approx(0.4 + 0.15 / 2.0, abs=1e-12)
+    res = resolve_forward(0.4, mu, 0.7, mu_k=0.45)
+    assert res.kind == "restick" and res.r_end == pytest.approx(0.475, abs=1e-12)
+
+
+def test_a_dip_between_scan_samples_is_found():
+    # mu_c rises, then dips below mu_k in a well narrower than the scan spacing, centred
+    # between two samples: no sample is below mu_k, yet the crossing is found, because
+    # the dip dents the neighbouring samples and every sampled minimum is refined
+    pts = [x for x, _ in scan(lambda x: 0.0, 0.2, 0.8, N_SCAN)]
+    centre = 0.5 * (pts[14] + pts[15])
+    width = 0.6 * (pts[15] - pts[14])
+
+    def mu(x):
+        return 0.7 + 0.2 * (x - 0.2) - 0.25 * math.exp(-(((x - centre) / width) ** 2))
+
+    assert all(mu(x) > 0.6 for x in pts)
+    res = resolve_forward(0.2, mu, 0.8, mu_k=0.6)
+    assert res.kind == "restick"
+    assert mu(res.r_end) == pytest.approx(0.6, abs=1e-9)
+    assert pts[14] < res.r_end < centre  # the first crossing, on the way into the dip
+    assert res.mu_min < 0.6
+
+
+def test_a_dip_that_stays_above_mu_k_does_not_stop_the_slip():
+    def mu(x):
+        return 0.7 - 0.5 * (x - 0.2) + 1.5 * (x - 0.2) ** 2  # minimum 0.658 at x = 0.367
+
+    res = resolve_forward(0.2, mu, 0.8, mu_k=0.6)
+    assert res.kind == "ejection"
+    assert res.r_min == pytest.approx(0.2 + 0.5 / 3.0, abs=1e-6)
+    assert res.mu_min == pytest.approx(0.7 - 0.25 / 6.0, abs=1e-9)
+
+
+def test_falling_start_at_mu_k_stops_at_once_unless_skipped():
+    def mu(x):
+        return 0.6 - (x - 0.3) + 4.0 * (x - 0.3) ** 2  # falls from 0.6, minimum at 0.425
+
+    assert falling_at_start(0.3, mu, 0.9)
+    res = resolve_forward(0.3, mu, 0.9, mu_k=0.6)  # mu_k = mu_s: stops where it starts
+    assert res.kind == "restick" and res.r_end == 0.3
+    # a slip that runs away from a minimum touching mu_k is not a re-stick
+    x0 = 0.425
+    m0 = mu(x0)
+    res = resolve_forward(x0, mu, 0.9, mu_k=m0, skip=1e-3)
+    assert res.kind == "ejection"
+
+
+def test_minimum_and_draw_points():
+    x, fx = minimum(lambda x: (x - 0.3) ** 2 + 1.0, 0.0, 1.0)
+    assert x == pytest.approx(0.3, abs=1e-7) and fx == pytest.approx(1.0)
+    pts = draw_points(0.4, 0.5, 10)
+    assert (
+        pts[0] == 0.4 and len(pts) == 10 and all(b > a for a, b in zip(pts, pts[1:], strict=False))
+    )
+    assert pts[-1] < 0.5
 
 
 def test_back_slip_shrinks_r_c_until_kinetic_friction_holds():
@@ -39,7 +100,5 @@ def test_back_slip_shrinks_r_c_until_kinetic_friction_holds():
     def mu(x):
         return -0.8 + 2.0 * (0.5 - x)
 
-    c = run_cascade(0.5, 0.0, mu, lambda x: 1.0, mu_k=0.5, direction=-1)
-    assert c.kind == "restick"
-    assert c.r_c == pytest.approx(0.5 - 0.15, abs=1e-12)
-    assert all(x <= 0.5 for x, _ in c.states) and c.r_c > R_C_MIN
+    r = resolve_backward(0.5, mu, mu_k=0.5)
+    assert r == pytest.approx(0.5 - 0.15, abs=1e-12) and r > R_C_MIN

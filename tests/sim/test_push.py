@@ -31,3 +31,37 @@ def test_first_reach_is_exact_and_grid_free():
 def test_start_value():
     p = Push.from_steps([{"ramp_to": 0.1, "duration": 1.0}], start=0.05)
     assert p.T_ext(0.0) == 0.05 and p.T_ext(0.5) == pytest.approx(0.075)
+
+
+def test_first_exceed_on_the_profile_not_on_samples():
+    # a peak between output times: the onset is on the profile (any dt)
+    p = Push.from_steps([{"ramp_to": 0.1425, "duration": 0.505}, {"ramp_to": 0.0, "duration": 0.5}])
+    t = p.first_exceed(0.14183, 0.0)
+    assert t == pytest.approx(0.14183 / 0.1425 * 0.505, abs=1e-14)
+    assert p.first_exceed(0.1426, 0.0) is None  # never above the peak
+    assert p.first_exceed(0.14183, 0.6) is None  # falling after the peak
+
+
+def test_first_exceed_holds_at_the_level_and_slips_on_the_rise():
+    p = Push.from_steps(
+        [{"ramp_to": 0.1, "duration": 1.0}, {"hold": 1.0}, {"ramp_to": 0.2, "duration": 1.0}]
+    )
+    assert p.first_exceed(0.1, 0.5) == pytest.approx(2.0)  # the hold at the level does not slip
+    assert p.first_exceed(0.1, 1.0) == pytest.approx(2.0)
+    assert p.first_exceed(0.05, 0.9) == pytest.approx(0.9)  # already above
+    start = Push.from_steps([{"hold": 1.0}], start=0.15)
+    assert start.first_exceed(0.14, 0.0) == 0.0  # a push that starts above slips at t = 0
+
+
+def test_rise_end():
+    p = Push.from_steps(
+        [
+            {"ramp_to": 0.1, "duration": 1.0},
+            {"ramp_to": 0.2, "duration": 1.0},
+            {"hold": 1.0},
+            {"ramp_to": 0.0, "duration": 1.0},
+        ]
+    )
+    assert p.rise_end(0.3) == pytest.approx(2.0)  # across two rising ramps
+    assert p.rise_end(1.0) == pytest.approx(2.0)
+    assert p.rise_end(2.0) == 2.0 and p.rise_end(2.5) == 2.5  # holding: no rise

@@ -74,35 +74,109 @@ def test_no_kinetic_drop_still_ejects(scenarios):
     assert kinds(res) == ["slip_start", "ejection"]
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+MR = {"model": "mooney-rivlin", "C01_over_C10": 0.1}
+GENT = {"model": "gent", "J_m": 30.0}
+RISING = {  # r_c where mu_c(r_c) rises at fixed T_ext (measured: see the runaway figure)
+    "hookean": ({"model": "hookean"}, 0.2, 0.6),
+    "neo-hookean": ({"model": "neo-hookean"}, 0.2, 0.6),
+    "mooney-rivlin": (MR, 0.32, 0.6),
+    "gent": (GENT, 0.42, 0.6),
+}
+FALLING = {"mooney-rivlin": (MR, 0.08, 0.2), "gent": (GENT, 0.27, 0.31)}
+
+
+def _mat(table):
+    return cs.get_material(table["model"], **{k: v for k, v in table.items() if k != "model"})
+
+
+def _ramp_scene(material, r_c, mu_s, mu_k, top, dt=0.05, duration=1.0):
+    return scene_from_dict(
+        base_scene(
+            sheet={"r_c": r_c},
+            material=material,
+            friction={"static": mu_s, "kinetic": mu_k},
+            push={"dt": dt, "steps": [{"ramp_to": top, "duration": duration}]},
+        )
+    )
+
+
+@settings(max_examples=16, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
-    r_c=st.floats(0.2, 0.6),
+    which=st.sampled_from(sorted(RISING)),
+    u=st.floats(0.0, 1.0),
     margin=st.floats(0.05, 0.8),
     drop=st.floats(0.0, 1.0),
-    model=st.sampled_from(["neo-hookean", "hookean"]),
 )
-def test_subcritical_once_slip_starts_the_next_event_is_ejection(r_c, margin, drop, model):
-    """Paper Sect. 2.1.2: under a monotone push, slip feeds itself; mu_c only grows."""
-    mu_rest = cs.equilibrium(r_c, 0.0, material=model).mu_c
+def test_where_mu_c_rises_slip_feeds_itself_to_ejection(which, u, margin, drop):
+    """Paper Sect. 2.1.2, where it holds: under a monotone push the slip feeds itself
+    (mu_c only grows), also with mu_k = mu_s, and the next event is the ejection."""
+    material, lo, hi = RISING[which]
+    r_c = lo + u * (hi - lo)
+    mat = _mat(material)
+    mu_rest = cs.rest_friction(r_c, material=mat)
     mu_s = mu_rest + margin
     mu_k = mu_s - drop * margin  # mu_k in [mu_rest, mu_s]: includes mu_k = mu_s
     try:
-        st_rel = cs.release_state(r_c, mu_s, material=model)
+        T_rel = cs.release_tension(r_c, mu_s, material=mat)
     except cs.NoEquilibriumError:  # Hookean fold not realizable at release (r_c < 1/3)
         return
-    tmax = cs.T_max(r_c, material=model)
-    d = base_scene(
-        sheet={"r_c": r_c},
-        material={"model": model},
-        friction={"static": mu_s, "kinetic": mu_k},
-        push={"dt": 0.05, "steps": [{"ramp_to": 0.999 * tmax, "duration": 1.0}]},
+    res = simulate(
+        _ramp_scene(material, r_c, mu_s, mu_k, 0.999 * cs.T_max(r_c, material=mat)), n_sub=15
     )
-    res = simulate(scene_from_dict(d), n_sub=15)
     assert res.error is None
     assert kinds(res) == ["slip_start", "ejection"]
-    assert res.events[0].T_ext == pytest.approx(st_rel.T_ext, rel=1e-9)
+    assert res.events[0].T_ext == pytest.approx(T_rel, rel=1e-9)
     mus = [r["mu_c"] for r in res.rows if r["phase"] == "slip"]
     assert all(b > a for a, b in zip(mus, mus[1:], strict=False))
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(which=st.sampled_from(sorted(FALLING)), u=st.floats(0.0, 1.0), creep=st.booleans())
+def test_where_mu_c_falls_the_rubber_resticks_or_creeps(which, u, creep):
+    """Where the paper's claim fails (strain-stiffening sheets at strong stretch): a slip
+    lowers the friction it needs, so kinetic friction holds again (re-stick at mu_c = mu_k,
+    every state on the way above mu_k) or, with mu_k = mu_s, the rubber creeps."""
+    material, lo, hi = FALLING[which]
+    r_c = lo + u * (hi - lo)
+    mat = _mat(material)
+    mu_s = cs.rest_friction(r_c, material=mat) + 0.05
+    T_rel = cs.release_tension(r_c, mu_s, material=mat)
+    # the least mu_c on the way, on an independent dense grid of scalar solves
+    r_end = 0.98 * r_c + 0.02 * 0.6
+    grid = [r_c + (r_end - r_c) * k / 200 for k in range(201)]
+    least = min(cs.equilibrium(x, T_rel, material=mat).mu_c for x in grid)
+    mu_k = mu_s if creep else least - 0.3 * (mu_s - least)
+    res = simulate(
+        _ramp_scene(material, r_c, mu_s, mu_k, 0.99 * cs.T_max(r_c, material=mat)), n_sub=8
+    )
+    assert res.error is None
+    first = res.events[0]
+    assert first.T_ext == pytest.approx(T_rel, rel=1e-9) and first.r_c == r_c
+    if creep:
+        assert first.kind == "creep_start"
+        creeping = [r for r in res.rows if r["phase"] == "creep"]
+        assert all(r["mu_c"] == pytest.approx(mu_s, abs=1e-6) for r in creeping)
+    else:
+        assert kinds(res)[:2] == ["slip_start", "restick"]
+        stop = res.events[1]
+        assert cs.equilibrium(stop.r_c, T_rel, material=mat).mu_c == pytest.approx(mu_k, abs=1e-7)
+        between = [x for x in grid if x < stop.r_c - 1e-9]
+        assert all(cs.equilibrium(x, T_rel, material=mat).mu_c > mu_k for x in between)
+
+
+def test_mooney_rivlin_stick_slip_reference():
+    """An independent reference implementation's numbers (issue report): Mooney-Rivlin
+    C01/C10 = 0.1, r_c = 0.12, mu_s = 0.7, mu_k = 0.665 under a steady push."""
+    res = simulate(_ramp_scene(MR, 0.12, 0.7, 0.665, 0.3, dt=0.02))
+    assert kinds(res) == ["slip_start", "restick", "slip_start", "ejection"]
+    s1, rs, s2, ej = res.events
+    assert s1.T_ext == pytest.approx(0.21589, abs=5e-6)
+    assert rs.r_c == pytest.approx(0.14781, abs=5e-6)
+    assert s2.T_ext == pytest.approx(0.22916, abs=5e-6)
+    assert ej.r_c == pytest.approx(0.28868, abs=5e-6)
+    assert cs.T_max(ej.r_c, material=cs.get_material("mooney-rivlin", C01_over_C10=0.1)) == (
+        pytest.approx(ej.T_ext, rel=1e-8)
+    )
 
 
 def test_rate_dependent_pulse_arrests_the_slip(scenarios):
@@ -185,3 +259,164 @@ def test_hookean_scene_runs(scenarios):
         cs.release_tension(0.4, 0.6, material="hookean"), abs=1e-12
     )
     assert all(math.isfinite(r["mu_c"]) for r in res.rows if r["phase"] != "ejected")
+
+
+def test_no_kinetic_drop_on_a_falling_branch_creeps_then_runs_away(tmp_path):
+    """Mooney-Rivlin r_c = 0.15, mu_s = 0.6, no friction.kinetic, ramp to 0.27 T0 (it
+    used to crash): the rubber creeps with mu_c = mu_s, then the creep runs away."""
+    res = simulate(_ramp_scene(MR, 0.15, 0.6, 0.6, 0.27, dt=0.02, duration=2.7))
+    assert res.error is None
+    assert kinds(res) == ["creep_start", "creep_end", "slip_start", "ejection"]
+    start, end, slip, ej = res.events
+    creeping = [r for r in res.rows if r["phase"] == "creep"]
+    rcs = [r["r_c"] for r in creeping]
+    assert len(creeping) > 5 and all(b > a for a, b in zip(rcs, rcs[1:], strict=False))
+    assert all(r["mu_c"] == pytest.approx(0.6, abs=1e-6) for r in creeping)
+    assert end.t == slip.t and end.r_c == slip.r_c
+    # the runaway: along r_c beyond the creep, mu_c no longer dips below mu_s
+    mat = _mat(MR)
+    r_end = cs.T_max(0.3, material=mat)  # any r_c short of the fold's end will do below
+    assert r_end > 0
+    after = [slip.r_c + (ej.r_c - slip.r_c) * k / 50 for k in range(1, 50)]
+    assert min(cs.equilibrium(x, slip.T_ext, material=mat).mu_c for x in after) >= 0.6 - 1e-6
+    cs_main_out = tmp_path / "out"
+    from ctrt_sim.output.writers import write_run
+
+    write_run(res, cs_main_out)
+    assert (cs_main_out / "summary.json").exists()
+
+
+@pytest.mark.parametrize("gap", [1e-4, 1e-5, 1e-9])
+def test_kinetic_friction_just_below_static_gives_few_events(gap):
+    """As mu_k -> mu_s the stick-slip staircase converges to creep: slips shorter than
+    DR_MERGE in r_c are merged into creep, so the event count stays bounded."""
+    from ctrt_sim.sim.stepper import DR_MERGE
+
+    res = simulate(_ramp_scene(MR, 0.15, 0.6, 0.6 - gap, 0.27, dt=0.02))
+    assert res.error is None and res.ejected
+    assert len(res.events) <= 6
+    creep_like = simulate(_ramp_scene(MR, 0.15, 0.6, 0.6, 0.27, dt=0.02))
+    assert res.first("ejection").T_ext == pytest.approx(
+        creep_like.first("ejection").T_ext, abs=1e-3
+    )
+    assert DR_MERGE <= 1e-3
+
+
+@pytest.mark.parametrize("dt", [0.1, 0.01, 0.001])
+def test_a_push_that_peaks_between_output_times_still_slips(dt):
+    steps = [{"ramp_to": 0.1425, "duration": 0.505}, {"ramp_to": 0.0, "duration": 0.5}]
+    res = run(push={"dt": dt, "steps": steps})
+    assert kinds(res) == ["slip_start", "ejection"]
+    assert res.first("slip_start").t == pytest.approx(0.50261, abs=5e-6)
+
+
+def test_a_push_that_starts_above_the_release_tension_slips_at_once_there():
+    res = run(push={"dt": 0.01, "start": 0.15, "steps": [{"hold": 0.5}]})
+    slip, ej = res.events
+    assert (slip.kind, slip.t, slip.T_ext) == ("slip_start", 0.0, 0.15)
+    assert ej.kind == "ejection" and ej.T_ext == 0.15
+    assert cs.T_max(ej.r_c) == pytest.approx(0.15, rel=1e-8)  # ~0.468, not 0.488
+    assert ej.r_c == pytest.approx(0.4677, abs=1e-3)
+
+
+def test_a_pocket_that_reaches_T_max_first_reports_the_fold_vanishing():
+    res = run(
+        friction={"static": 5.0}, push={"dt": 0.01, "steps": [{"ramp_to": 0.2, "duration": 2}]}
+    )
+    assert kinds(res) == ["ejection"]  # no slip: the fold vanished under the push
+    ej = res.events[0]
+    assert "fold vanished" in ej.note and ej.r_c == pytest.approx(0.4, abs=1e-6)
+    assert ej.T_ext == pytest.approx(cs.T_max(0.4), rel=1e-6)
+    assert res.summary()["release"] is None and res.summary()["ejection"] is not None
+
+
+@pytest.mark.parametrize("mu_s", [0.6, 1.0])
+def test_hookean_beyond_its_validity_stops_and_says_what_to_use(mu_s):
+    res = simulate(_ramp_scene({"model": "hookean"}, 0.2, mu_s, mu_s, 0.5, dt=0.01))
+    assert res.stop_reason == "not realizable" and res.events == []
+    assert "neo-hookean" in res.error and "\n" not in res.error
+    assert res.rows and all(r["phase"] == "stick" for r in res.rows)
+    last = res.rows[-1]["T_ext_T0"]
+    assert cs.equilibrium(0.2, last, material="hookean").valid
+    assert not cs.equilibrium(0.2, last + 0.01, material="hookean").valid
+
+
+def _profiles():
+    step = st.one_of(
+        st.builds(
+            lambda T, d: {"ramp_to": T, "duration": d}, st.floats(0.0, 0.2), st.floats(0.05, 0.7)
+        ),
+        st.builds(lambda d: {"hold": d}, st.floats(0.05, 0.5)),
+    )
+    return st.lists(step, min_size=1, max_size=4)
+
+
+@pytest.mark.slow
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(steps=_profiles(), start=st.floats(0.0, 0.15))
+def test_events_do_not_depend_on_the_output_step(steps, start):
+    """Random push profiles give the same events for dt = 0.1, 0.01 and 0.001."""
+    runs = [run(push={"dt": dt, "start": start, "steps": steps}) for dt in (0.1, 0.01, 0.001)]
+    ref = runs[0].events
+    for r in runs[1:]:
+        assert [e.kind for e in r.events] == [e.kind for e in ref]
+        for a, b in zip(r.events, ref, strict=True):
+            assert a.t == pytest.approx(b.t, abs=1e-9)
+            assert a.T_ext == pytest.approx(b.T_ext, abs=1e-9)
+            assert a.r_c == pytest.approx(b.r_c, abs=1e-9)
+
+
+def test_creep_events_do_not_depend_on_the_output_step():
+    steps = [{"ramp_to": 0.19, "duration": 1.9}, {"hold": 0.3}, {"ramp_to": 0.27, "duration": 0.8}]
+    a, b = (
+        simulate(
+            scene_from_dict(
+                base_scene(
+                    sheet={"r_c": 0.15},
+                    material=MR,
+                    friction={"static": 0.6},
+                    push={"dt": dt, "steps": steps},
+                )
+            )
+        )
+        for dt in (0.1, 0.007)
+    )
+    assert (
+        kinds(a)
+        == kinds(b)
+        == ["creep_start", "creep_end", "creep_start", "creep_end", "slip_start", "ejection"]
+    )
+    for x, y in zip(a.events, b.events, strict=True):
+        assert x.t == pytest.approx(y.t, abs=1e-9) and x.T_ext == pytest.approx(y.T_ext, abs=1e-9)
+        # where the creep runs away the state sits on the flat minimum of mu_c: r_c is
+        # fixed only to about sqrt(solver tolerance) there
+        assert x.r_c == pytest.approx(y.r_c, abs=1e-9 if x.kind == "creep_start" else 1e-5)
+
+
+@pytest.mark.slow
+def test_rate_dependent_slip_converges_to_creep_as_drag_vanishes():
+    """With drag the same push slides slowly (slip_start .. restick); as drag -> 0 it
+    follows the quasi-static creep, and the ejection time converges to its runaway."""
+    steps = [{"ramp_to": 0.19, "duration": 1.9}, {"hold": 0.3}, {"ramp_to": 0.27, "duration": 0.8}]
+
+    def scene(drag):
+        d = base_scene(
+            sheet={"r_c": 0.15},
+            material=MR,
+            friction={"static": 0.6},
+            push={"dt": 0.01, "steps": steps},
+        )
+        if drag:
+            d["slip"] = {"drag": drag}
+        return scene_from_dict(d)
+
+    qs = simulate(scene(None))
+    held = next(e for e in qs.events if e.kind == "creep_end")  # r_c when the push holds
+    errs = []
+    for drag in (1e-2, 1e-3, 1e-4):
+        r = simulate(scene(drag))
+        assert kinds(r) == ["slip_start", "restick", "slip_start", "ejection"]
+        assert r.events[1].r_c == pytest.approx(held.r_c, abs=1e-6)
+        errs.append(r.first("ejection").t - qs.first("ejection").t)
+    assert all(e > 0 for e in errs) and errs[0] > errs[1] > errs[2]
+    assert errs[2] < 5e-3
