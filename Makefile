@@ -1,10 +1,12 @@
 # Two commands do all the set-up on a fresh machine: `make demo` and `make test`.
+# `make showcase` regenerates the README's pictures (outputs/showcase/).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 SCENE ?= scenarios/classic_quarter.toml
 
-.PHONY: demo test lint bench figures clean
+.PHONY: demo test lint bench figures showcase showcase-figures showcase-map showcase-gif \
+	showcase-bench clean
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -34,5 +36,40 @@ bench: $(VENV)/.installed
 figures: $(VENV)/.installed
 	$(BIN)/ctrt-sim figures --out outputs/figures
 
+# The README's pictures in outputs/showcase/, regenerated from the current code. Each part
+# writes into its own folder under outputs/.showcase-tmp/ and copies only the named files.
+SHOWCASE := outputs/showcase
+SHOWTMP := outputs/.showcase-tmp
+
+showcase: showcase-figures showcase-map showcase-gif showcase-bench
+	rm -rf $(SHOWTMP)
+
+showcase-figures: $(VENV)/.installed
+	rm -rf $(SHOWTMP)/figures
+	$(BIN)/ctrt-sim figures --out $(SHOWTMP)/figures
+	mkdir -p $(SHOWCASE)
+	cp $(SHOWTMP)/figures/fig17_Rh_vs_rc_stability.png $(SHOWCASE)/fig17_Rh_vs_rc_stability.png
+	cp $(SHOWTMP)/figures/extra_timeline_classic_quarter.png \
+		$(SHOWCASE)/extra_timeline_classic_quarter.png
+
+showcase-map: $(VENV)/.installed
+	rm -rf $(SHOWTMP)/map
+	$(BIN)/ctrt-sim sweep scenarios/will_it_work_sweep.toml --out $(SHOWTMP)/map
+	mkdir -p $(SHOWCASE)
+	cp $(SHOWTMP)/map/map.png $(SHOWCASE)/will_it_work_map.png
+
+showcase-gif: $(VENV)/.installed
+	rm -rf $(SHOWTMP)/run
+	$(BIN)/ctrt-sim run scenarios/classic_quarter.toml --out $(SHOWTMP)/run
+	mkdir -p $(SHOWCASE)
+	cp $(SHOWTMP)/run/release.gif $(SHOWCASE)/classic_release.gif
+
+showcase-bench: $(VENV)/.installed
+	rm -rf $(SHOWTMP)/bench
+	$(BIN)/ctrt-sim bench --quick --out $(SHOWTMP)/bench
+	mkdir -p $(SHOWCASE)
+	cp $(SHOWTMP)/bench/equilibrium.png $(SHOWCASE)/bench_equilibrium.png
+	cp $(SHOWTMP)/bench/stepping.png $(SHOWCASE)/bench_stepping.png
+
 clean:
-	rm -rf $(VENV) outputs/demo outputs/figures outputs/bench
+	rm -rf $(VENV) outputs/demo outputs/figures outputs/bench $(SHOWTMP)

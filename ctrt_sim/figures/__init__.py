@@ -51,6 +51,7 @@ from .paper import (
     build_fig16,
     build_fig17,
 )
+from .runaway import build_runaway, runaway_data
 
 __all__ = [
     "FIGURES",
@@ -82,6 +83,7 @@ FIGURES = {
     "extra_materials_release": (materials_release_data, build_materials_release),
     "extra_materials_R_profiles": (materials_profile_data, build_materials_profiles),
     "extra_timeline_classic_quarter": (timeline_data, build_timeline),
+    "extra_runaway": (runaway_data, build_runaway),
 }
 
 

@@ -21,14 +21,35 @@ MODEL_LABEL = {
     "mooney-rivlin": r"Mooney-Rivlin ($C_{01}/C_{10}=0.1$)",
     "gent": r"Gent ($J_m=30$)",
 }
-# line widths so that near-coincident curves stay visible (thick under thin)
-MODEL_LW = {"hookean": 1.6, "neo-hookean": 3.2, "mooney-rivlin": 2.0, "gent": 1.1}
+# Styles that keep near-coincident curves visible: neo-Hookean is a wide translucent
+# band at the bottom, the other models thinner opaque lines drawn over it.
+MODEL_LW = {"hookean": 1.4, "neo-hookean": 5.5, "mooney-rivlin": 2.4, "gent": 1.5}
+MODEL_ALPHA = {"hookean": 1.0, "neo-hookean": 0.4, "mooney-rivlin": 1.0, "gent": 1.0}
+MODEL_Z = {"neo-hookean": 1.0, "mooney-rivlin": 2.0, "hookean": 3.0, "gent": 3.5}
 MODEL_COLOR = {
     "hookean": "black",
     "neo-hookean": "tab:blue",
     "mooney-rivlin": "tab:orange",
-    "gent": "tab:green",
+    "gent": "#118811",
 }
+# an ordered palette whose neighbours stay apart (RGB distance > 0.3)
+RC_PALETTE = ("#08306b", "#2171b5", "#17becf", "#2ca02c", "#bcbd22", "#ff7f0e", "#d62728")
+# the stability limits of Fig. 17: hues outside viridis, each with its own dashes
+LOCUS_STYLE = (
+    ("#ff7f0e", (0, (6, 2))),
+    ("#e7298a", (0, (3, 1.5))),
+    ("black", (0, (9, 2, 2, 2))),
+)
+
+
+def model_style(model):
+    """``color, lw, alpha, zorder`` of ``model`` (see :data:`MODEL_LW`)."""
+    return dict(
+        color=MODEL_COLOR[model],
+        lw=MODEL_LW[model],
+        alpha=MODEL_ALPHA[model],
+        zorder=MODEL_Z[model],
+    )
 
 
 def runs(mask):
@@ -67,29 +88,29 @@ def tension_colors(tensions):
 
 
 def rc_colors(r_cs):
-    from matplotlib import colormaps
+    """Colours of the ``r_c`` curves by rank: :data:`RC_PALETTE` spread over them."""
+    from matplotlib.colors import LinearSegmentedColormap
 
-    cmap = colormaps["plasma"]
-    lo, hi = min(r_cs), max(r_cs)
-    return {rc: cmap(0.85 * (rc - lo) / max(hi - lo, 1e-9)) for rc in r_cs}
+    order = sorted(r_cs)
+    n = len(order)
+    if n <= len(RC_PALETTE):
+        idx = np.round(np.linspace(0, len(RC_PALETTE) - 1, n)).astype(int) if n > 1 else [0]
+        return {rc: RC_PALETTE[i] for rc, i in zip(order, idx, strict=True)}
+    cmap = LinearSegmentedColormap.from_list("rc", RC_PALETTE)
+    return {rc: cmap(k / (n - 1)) for k, rc in enumerate(order)}
 
 
 def T_label(T):
     return rf"$T_{{ext}} = {T:.2f}\,T_0$"
 
 
-def z_order(model):
-    """Drawing order: thin lines over thick ones."""
-    return 4.0 - MODEL_LW[model]
-
-
-def rh_curve(ax, c, color, label, lw=1.6, ls="-", z=2.0):
+def rh_curve(ax, c, color, label, lw=1.6, ls="-", z=2.0, alpha=1.0):
     """A ``R_h(r_c)`` curve, closed at ``(r_c_end, 1)`` where it reaches the limit."""
     x, y = c["r_c"], c["R_h"]
     if math.isfinite(c["r_c_end"]):
         x, y = np.append(x, c["r_c_end"]), np.append(y, 1.0)
-        ax.plot([c["r_c_end"]], [1.0], "o", color=color, ms=4, zorder=z)
-    ax.plot(x, y, color=color, lw=lw, ls=ls, label=label, zorder=z)
+        ax.plot([c["r_c_end"]], [1.0], "o", color=color, ms=4, zorder=z + 0.1, clip_on=False)
+    ax.plot(x, y, color=color, lw=lw, ls=ls, label=label, zorder=z, alpha=alpha)
 
 
 def rh_axes(ax):
@@ -120,7 +141,7 @@ def mark_regions(ax, r_c, y_text):
     )
 
 
-def by_region(ax, s, key, color, label=None, **kw):
+def by_region(ax, s, key, color=None, label=None, **kw):
     """Plot ``s[key]`` against ``r`` region by region (jumps at ``r_c`` stay jumps)."""
     first = True
     for reg in (1, 2, 3):
@@ -131,9 +152,24 @@ def by_region(ax, s, key, color, label=None, **kw):
         first = False
 
 
+HOLE_MS = 4.0
+
+
 def hole_marker(ax, s, key, color):
+    """An open circle at the hole ``r = r_h`` on the curve ``s[key]``; returns its height."""
     i = np.flatnonzero(s["region"] == 3)[0]
-    ax.plot([s["r"][i]], [s[key][i]], "o", color=color, ms=3.5, mfc="white")
+    y = float(s[key][i])
+    ax.plot([s["r"][i]], [y], "o", color=color, ms=HOLE_MS, mfc="white", mew=1.2, zorder=4)
+    return y
+
+
+def hole_legend(ax):
+    ax.plot([], [], "o", color="0.3", ms=HOLE_MS, mfc="white", mew=1.2, label=r"hole $r_h$")
+
+
+def bottom_room(top, ys):
+    """The lower y limit: 0, or a little below it so that markers at 0 show whole."""
+    return -0.03 * top if any(y < 0.03 * top for y in ys) else 0.0
 
 
 def drawn(states):
@@ -155,22 +191,26 @@ def top_of(states, keys, floor=0.0):
 
 
 def profile_figure(d, key, ylabel, title, cap, second=None, legend_loc="best"):
+    """Two panels (``r_c`` of each) of ``s[key]`` against ``r``, one curve per ``T_ext``,
+    and ``s[second]`` dashed; the hole marked on every curve."""
     fig, axs = figure(1, 2, size=(11, 4.9))
     for k, (ax, pan) in enumerate(zip(axs[0], d["panels"], strict=True)):
         Ts = [s["T_ext"] for s in pan["states"]]
         col = tension_colors(Ts)
+        holes = []
         for s in drawn(pan["states"]):
             by_region(ax, s, key, col[s["T_ext"]], T_label(s["T_ext"]), lw=1.5)
+            holes.append(hole_marker(ax, s, key, col[s["T_ext"]]))
             if second:
                 by_region(ax, s, second, col[s["T_ext"]], lw=1.2, ls="--")
-            hole_marker(ax, s, key, col[s["T_ext"]])
+                holes.append(hole_marker(ax, s, second, col[s["T_ext"]]))
         top = top_of(pan["states"], [key] + ([second] if second else []))
-        ax.set(xlim=(0, d["r_m"]), ylim=(0, top), xlabel=r"$r/R_c$ (undeformed radius)")
-        ax.set_ylabel(ylabel)
+        ax.set(xlim=(0, d["r_m"]), ylim=(bottom_room(top, holes), top))
+        ax.set(xlabel=r"$r/R_c$ (undeformed radius)", ylabel=ylabel)
         ax.set_title(f"({'ab'[k]}) $r_c = {pan['r_c']:g}$", fontsize=11)
         mark_regions(ax, pan["r_c"], top * 0.985)
         ax.grid(alpha=0.3)
-        ax.plot([], [], "o", color="0.3", ms=3.5, mfc="white", label=r"hole $r_h$")
+        hole_legend(ax)
         if second:
             ax.plot([], [], color="0.3", ls="-", label=r"$|T_r|$ (solid)")
             ax.plot([], [], color="0.3", ls="--", label=r"$|T_\phi|$ (dashed)")
@@ -187,10 +227,13 @@ def mu_axes(ax, ymax=MU_YMAX):
     ax.grid(alpha=0.3)
 
 
-def mu_curve(ax, c, color, label, lw=1.6, rest=True, z=2.0):
-    plot_validity(ax, c["r_h"], c["mu_c"], c["valid"], label=label, color=color, lw=lw, zorder=z)
+def mu_curve(ax, c, color, label, lw=1.6, rest=True, z=2.0, alpha=1.0):
+    """A ``mu_c(r_h)`` curve (dashed where not realizable) and its rest point."""
+    plot_validity(
+        ax, c["r_h"], c["mu_c"], c["valid"], label=label, color=color, lw=lw, zorder=z, alpha=alpha
+    )
     if rest and math.isfinite(c["r_h_rest"]):
-        ax.plot([c["r_h_rest"]], [c["mu_rest"]], "o", color=color, ms=4, zorder=z)
+        ax.plot([c["r_h_rest"]], [c["mu_rest"]], "o", color=color, ms=4, zorder=z + 0.1)
 
 
 def outside_legend(ax, **kw):
@@ -206,7 +249,7 @@ def models_profile_figure(d, models, title, cap, panel_title):
             s = pan["states"][m]
             if "r" not in s or not s["valid"]:
                 continue
-            by_region(ax, s, "R", MODEL_COLOR[m], MODEL_LABEL[m], lw=MODEL_LW[m], zorder=z_order(m))
+            by_region(ax, s, "R", label=MODEL_LABEL[m], **model_style(m))
             hole_marker(ax, s, "R", MODEL_COLOR[m])
         ax.set(
             xlim=(0, d["r_m"]),
@@ -216,7 +259,7 @@ def models_profile_figure(d, models, title, cap, panel_title):
         )
         ax.set_title(f"({'ab'[k]}) {panel_title(pan)}", fontsize=11)
         mark_regions(ax, pan["r_c"], top * 0.985)
-        ax.plot([], [], "o", color="0.3", ms=3.5, mfc="white", label=r"hole $r_h$")
+        hole_legend(ax)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="lower right")
         skipped_note(ax, list(pan["states"].values()))

@@ -50,18 +50,43 @@ def fold_end(T_ext, material, r_m=R_M_DEFAULT, lo=0.01, hi=0.999):
     )
 
 
-def rh_vs_rc(material, T_ext, *, r_m=R_M_DEFAULT, n=120, lo=0.01):
+def rh_vs_rc(material, T_ext, *, r_m=R_M_DEFAULT, n=120, lo=0.01, grid=None):
     """Hole radius ``R_h`` against ``r_c`` at fixed edge tension (batch solver).
 
-    Returns ``dict(T_ext, r_c, R_h, r_c_end)``: only valid states, on a grid
-    crowded towards ``r_c_end`` (where ``R_h -> 1``, see :func:`fold_end`).
-    ``r_c_end`` is ``nan`` when the computed curve does not reach it (the states
-    near the end are not realizable, or the end lies beyond the grid).
+    Parameters
+    ----------
+    material : str or Material
+        The sheet's material.
+    T_ext : float
+        Edge tension, in T0.
+    r_m : float
+        Material radius of the held edge.
+    n, lo : int, float
+        Without ``grid``: ``n`` points from ``lo``, crowded towards ``r_c_end``, and
+        24 more spaced geometrically near ``lo``.
+    grid : array_like, optional
+        The ``r_c`` to sample instead (those below ``r_c_end`` are kept).
+
+    Returns
+    -------
+    dict
+        ``T_ext, r_c, R_h, r_c_end``: only valid states, plus a few points right at
+        ``r_c_end`` (where ``R_h -> 1``, see :func:`fold_end`). ``r_c_end`` is ``nan``
+        when the computed curve does not reach it (the states near the end are not
+        realizable, or the end lies beyond the grid).
     """
+    if grid is not None:
+        lo = float(np.min(grid))
     end = fold_end(T_ext, material, r_m, lo=lo)
     hi = end if math.isfinite(end) else 0.999
-    s = np.linspace(0.0, 1.0, n + 1)[:-1]
-    r_c = lo + (hi - lo) * (1.0 - (1.0 - s) ** 2)
+    if grid is None:
+        s = np.linspace(0.0, 1.0, n + 1)[:-1]
+        r_c = lo + (hi - lo) * (1.0 - (1.0 - s) ** 2)  # crowded towards the end
+        if 0.3 * hi > lo:  # and geometric near lo, where R_h rises steeply
+            r_c = np.unique(np.concatenate([np.geomspace(lo, 0.3 * hi, 24), r_c]))
+    else:
+        r_c = np.unique(np.asarray(grid, float))
+        r_c = r_c[r_c < hi]
     if math.isfinite(end):  # a few points right at the end, where R_h bends up to 1
         r_c = np.concatenate([r_c, end - (end - r_c[-1]) * np.geomspace(0.3, 1e-4, 4)])
     d = equilibrium_batch(r_c, T_ext, material=material, r_m=r_m)
@@ -71,6 +96,51 @@ def rh_vs_rc(material, T_ext, *, r_m=R_M_DEFAULT, n=120, lo=0.01):
     return dict(T_ext=float(T_ext), r_c=r_c[ok], R_h=d["R_h"][ok], r_c_end=end)
 
 
+def refine(x, ys, f, *, scales, tol=1.5e-3, rounds=7):
+    """Adaptive sampling of a curve ``ys(x)``: a segment whose midpoint lies farther
+    than ``tol`` (in units of ``scales``) from the straight chord is split there, and
+    its halves are tested again, for up to ``rounds`` rounds.
+
+    Parameters
+    ----------
+    x : ndarray
+        Increasing abscissae of the points already computed.
+    ys : list of ndarray
+        The curves at ``x`` (e.g. ``[T_release, R_h]``).
+    f : callable
+        ``f(xm) -> (list of ndarray, ok)``: the curves at new abscissae and where
+        they exist (points that do not are not added).
+    scales : list of float
+        The plotted range of each curve, to measure the deviation in.
+    tol, rounds : float, int
+        Largest allowed deviation (fraction of the range) and number of rounds.
+
+    Returns
+    -------
+    tuple
+        ``(x, ys)`` with the new points merged in, in order of ``x``.
+    """
+    x, ys = np.asarray(x, float), [np.asarray(y, float) for y in ys]
+    todo = np.ones(max(x.size - 1, 0), bool)
+    for _ in range(rounds):
+        i = np.flatnonzero(todo)
+        if i.size == 0:
+            break
+        xm = 0.5 * (x[i] + x[i + 1])
+        ym, ok = f(xm)
+        dev = np.zeros(xm.size)
+        for y, m, sc in zip(ys, ym, scales, strict=True):
+            dev = np.maximum(dev, np.abs(m - 0.5 * (y[i] + y[i + 1])) / sc)
+        ok = ok & np.isfinite(dev)
+        bad = xm[ok & (dev > tol)]
+        x = np.concatenate([x, xm[ok]])
+        ys = [np.concatenate([y, m[ok]]) for y, m in zip(ys, ym, strict=True)]
+        order = np.argsort(x)
+        x, ys = x[order], [y[order] for y in ys]
+        todo = np.isin(x[:-1], bad) | np.isin(x[1:], bad)
+    return x, ys
+
+
 def _mu_rest(material, r_c, r_m):
     try:
         return equilibrium(float(r_c), 0.0, material=material, r_m=r_m).mu_c
@@ -78,14 +148,40 @@ def _mu_rest(material, r_c, r_m):
         return math.nan
 
 
-def release_locus(material, mu, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99):
+def _locus_at(material, mu, r_m):
+    """``f(r_c) -> ([T_release, R_h], ok)`` for :func:`refine`."""
+
+    def f(x):
+        d = release_tension_batch(x, mu, material=material, r_m=r_m)
+        ok = d["holds"] & np.isfinite(d["R_h"]) & np.isfinite(d["T_release"])
+        return [d["T_release"], d["R_h"]], ok
+
+    return f
+
+
+def release_locus(material, mu, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99, tol=1.5e-3):
     """Stability limit (paper Fig. 17, dashed): the state with ``mu_c = mu`` for each ``r_c``.
 
-    Returns ``dict(mu, r_c, R_h, T_release, ends)`` where the pocket holds at rest
-    (``mu_c(r_c, T_ext = 0) <= mu``); elsewhere there is no release state. Where
-    the locus stops because the rest state itself reaches ``mu_c = mu``, that
-    ``r_c`` is found (``ends``) and the locus is closed there at ``T_release = 0``,
-    on the ``T_ext = 0`` curve.
+    Parameters
+    ----------
+    material : str or Material
+        The sheet's material.
+    mu : float
+        The friction coefficient (``mu_c = mu`` on the locus).
+    r_m : float
+        Material radius of the held edge.
+    n, lo, hi : int, float, float
+        The starting grid of ``r_c``, refined where the curve bends (:func:`refine`,
+        ``tol`` of 0.45 T0 in ``T_release`` and of 1 in ``R_h``).
+
+    Returns
+    -------
+    dict
+        ``mu, r_c, R_h, T_release, ends`` where the pocket holds at rest
+        (``mu_c(r_c, T_ext = 0) <= mu``); elsewhere there is no release state. Where
+        the locus stops because the rest state itself reaches ``mu_c = mu``, that
+        ``r_c`` is found (``ends``) and the locus is closed there at ``T_release = 0``,
+        on the ``T_ext = 0`` curve.
     """
     r_c = np.linspace(lo, hi, n)
     r_c = r_c[
@@ -111,15 +207,21 @@ def release_locus(material, mu, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99):
     x_all, R_all, T_all = r_c[ok], d["R_h"][ok], d["T_release"][ok]
     if extra:
         xe = np.concatenate(extra)
-        de = release_tension_batch(xe, mu, material=material, r_m=r_m)
-        ke = de["holds"] & np.isfinite(de["R_h"]) & np.isfinite(de["T_release"])
+        (Te, Re), ke = _locus_at(material, mu, r_m)(xe)
         x0 = np.array(ends)
         R0 = np.array([equilibrium(x, 0.0, material=material, r_m=r_m).R_h for x in x0])
         x_all = np.concatenate([x_all, xe[ke], x0])
-        R_all = np.concatenate([R_all, de["R_h"][ke], R0])
-        T_all = np.concatenate([T_all, de["T_release"][ke], np.zeros(x0.size)])
+        R_all = np.concatenate([R_all, Re[ke], R0])
+        T_all = np.concatenate([T_all, Te[ke], np.zeros(x0.size)])
     order = np.argsort(x_all)
-    return dict(mu=float(mu), r_c=x_all[order], R_h=R_all[order], T_release=T_all[order], ends=ends)
+    x_all, (T_all, R_all) = refine(
+        x_all[order],
+        [T_all[order], R_all[order]],
+        _locus_at(material, mu, r_m),
+        scales=[0.45, 1.0],
+        tol=tol,
+    )
+    return dict(mu=float(mu), r_c=x_all, R_h=R_all, T_release=T_all, ends=ends)
 
 
 def crossings(locus, T_ext):

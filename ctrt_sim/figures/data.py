@@ -26,6 +26,7 @@ FIG12_RC = (0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7)
 FIG16_RC = (0.2, 0.3, 0.5, 0.7)
 FIG17_MU = (0.6, 0.8, 1.1)  # 1.1: latex on aluminium (paper ref. 16)
 SCENE = "classic_quarter.toml"
+CTRT_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
 
 
 def materials4():
@@ -95,15 +96,67 @@ def fig14_data(r_m=R_M):
     return models_profile_data(0.2, r_m=r_m)
 
 
-def fig15_data(r_m=R_M, T_ext=0.0):
-    """Fig. 15: ``R_h(r_c)`` at ``T_ext = 0``, Hookean and neo-Hookean, and their
-    relative difference on a common grid."""
-    h = rh_vs_rc("hookean", T_ext, r_m=r_m)
-    nh = rh_vs_rc("neo-hookean", T_ext, r_m=r_m)
+def fig15_grid():
+    """Fig. 15's ``r_c``: geometric from 1e-4 to 0.2 (``R_h`` rises like ``sqrt(r_c)``
+    there), then even steps of 0.01 to 1.
+
+    Returns
+    -------
+    ndarray
+        Increasing ``r_c`` values.
+    """
+    return np.unique(np.concatenate([np.geomspace(1e-4, 0.2, 110), np.linspace(0.2, 1.0, 81)]))
+
+
+def fig15_data(r_m=R_M, T_ext=0.0, band=CTRT_RANGE, limit=0.2):
+    """Fig. 15: ``R_h(r_c)``, Hookean and neo-Hookean, on one grid, their relative
+    difference ``(neo - Hookean) / Hookean`` and what the caption states.
+
+    Parameters
+    ----------
+    r_m, T_ext : float
+        Held edge and edge tension.
+    band : tuple of float
+        The ``r_c`` range of the trick (paper: 0.2 < r_c < 0.5).
+    limit : float
+        The paper's bound on the difference (20 %).
+
+    Returns
+    -------
+    dict
+        ``T_ext, r_m, hookean, neo`` (curves as :func:`rh_vs_rc`), ``r_c, rel_diff,
+        R_h_hk`` on the common grid, ``band, limit``, ``max_diff_band`` (largest
+        ``|rel_diff|`` on the band, at ``r_c_max_diff``) and ``r_c_cross`` (the largest
+        ``r_c`` where ``|rel_diff|`` crosses ``limit``; ``nan`` if it never does).
+    """
+    grid = fig15_grid()
+    h = rh_vs_rc("hookean", T_ext, r_m=r_m, grid=grid)
+    nh = rh_vs_rc("neo-hookean", T_ext, r_m=r_m, grid=grid)
     x = np.intersect1d(h["r_c"], nh["r_c"])
     Rh = np.interp(x, h["r_c"], h["R_h"])
-    Rn = np.interp(x, nh["r_c"], nh["R_h"])
-    return dict(T_ext=T_ext, r_m=r_m, hookean=h, neo=nh, r_c=x, rel_diff=(Rn - Rh) / Rh, R_h_hk=Rh)
+    rel = (np.interp(x, nh["r_c"], nh["R_h"]) - Rh) / Rh
+    inb = np.flatnonzero((x >= band[0]) & (x <= band[1]))
+    k = inb[np.argmax(np.abs(rel[inb]))]
+    a = np.abs(rel) - limit
+    up = np.flatnonzero((a[:-1] > 0) & (a[1:] <= 0))
+    cross = float("nan")
+    if up.size:
+        i = up[-1]
+        cross = float(x[i] + a[i] / (a[i] - a[i + 1]) * (x[i + 1] - x[i]))
+    return dict(
+        T_ext=T_ext,
+        r_m=r_m,
+        hookean=h,
+        neo=nh,
+        r_c=x,
+        rel_diff=rel,
+        R_h_hk=Rh,
+        band=tuple(band),
+        limit=limit,
+        max_diff_band=float(abs(rel[k])),
+        r_c_max_diff=float(x[k]),
+        r_c_cross=cross,
+    )
 
 
 def fig16_data(r_cs=FIG16_RC, r_m=R_M):

@@ -10,17 +10,16 @@ from ..output.timeline import build_timeline as run_timeline_figure
 from ._draw import (
     MODEL_COLOR,
     MODEL_LABEL,
-    MODEL_LW,
     T_label,
     caption,
     end_marker_legend,
     figure,
+    model_style,
     models_profile_figure,
     mu_axes,
     mu_curve,
     rh_axes,
     rh_curve,
-    z_order,
 )
 from .data import SCENE, materials4
 
@@ -30,7 +29,10 @@ def build_materials_rh(d):
     fig, axs = figure(1, 2, size=(11, 4.8))
     for k, (ax, pan) in enumerate(zip(axs[0], d["panels"], strict=True)):
         for key, c in pan["curves"].items():
-            rh_curve(ax, c, MODEL_COLOR[key], MODEL_LABEL[key], lw=MODEL_LW[key], z=z_order(key))
+            st = model_style(key)
+            rh_curve(
+                ax, c, st["color"], MODEL_LABEL[key], st["lw"], z=st["zorder"], alpha=st["alpha"]
+            )
         rh_axes(ax)
         end_marker_legend(ax)
         ax.set_title(f"({'ab'[k]}) {T_label(pan['T_ext'])}", fontsize=11)
@@ -49,7 +51,10 @@ def build_materials_mu(d):
     fig, axs = figure(1, 2, size=(11, 4.8))
     for k, (ax, pan) in enumerate(zip(axs[0], d["panels"], strict=True)):
         for key, c in pan["curves"].items():
-            mu_curve(ax, c, MODEL_COLOR[key], MODEL_LABEL[key], lw=MODEL_LW[key], z=z_order(key))
+            st = model_style(key)
+            mu_curve(
+                ax, c, st["color"], MODEL_LABEL[key], st["lw"], z=st["zorder"], alpha=st["alpha"]
+            )
         mu_axes(ax)
         ax.set_xlim(pan["r_c"] - 0.02, 1.0)
         ax.plot([], [], "--", color="0.3", label=r"Hookean, not realizable")
@@ -70,17 +75,10 @@ def build_materials_release(d):
     fig, axs = figure(1, len(d["mus"]), size=(11, 4.8), sharey=True)
     for k, (ax, mu) in enumerate(zip(axs[0], d["mus"], strict=True)):
         for key, _ in materials4():
-            tm = d["tmax"][key]
-            ax.plot(tm["r_c"], tm["T_max"], ":", color=MODEL_COLOR[key], lw=1.2)
-            lo = d["release"][key][k]
-            ax.plot(
-                lo["r_c"],
-                lo["T_release"],
-                "-",
-                color=MODEL_COLOR[key],
-                lw=MODEL_LW[key],
-                label=MODEL_LABEL[key],
-            )
+            tm, lo = d["tmax"][key], d["release"][key][k]
+            ax.plot(lo["r_c"], lo["T_release"], "-", label=MODEL_LABEL[key], **model_style(key))
+            # T_max on top of every release curve (a release line must not hide it)
+            ax.plot(tm["r_c"], tm["T_max"], ":", color=MODEL_COLOR[key], lw=1.5, zorder=6)
         ax.plot([], [], ":", color="0.3", label=r"$T_{max}$: fold vanishes (ejection)")
         ax.set(
             xlim=(0, 1),

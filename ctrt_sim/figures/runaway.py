@@ -17,7 +17,7 @@ import numpy as np
 from .._checks import R_M_DEFAULT
 from ..model.batch import equilibrium_batch, release_tension_batch
 from ..model.materials import get_material
-from ..output._mpl import figure
+from ..output._mpl import caption, figure
 
 MATERIALS = (
     ("hookean", {}),
@@ -34,6 +34,11 @@ TITLE = {
 RELEASE_MU = (0.6, 1.1)  # 1.1: latex on aluminium (paper ref. 16)
 TRICK_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
 T_TOP = 0.4  # T_ext axis (T0)
+TMAX_LABEL = r"$T_{max}(r_c)$: no fold above it (grey)"
+
+
+def _release_label(mu):
+    return rf"release tension, $\mu_s$ = {mu:g}"
 
 
 def slope_map(model, params, r_c, s, r_m=R_M_DEFAULT):
@@ -123,9 +128,12 @@ def _panel(ax, d, p):
     bad = np.isnan(p["mu_c"]) & np.isfinite(p["T"])
     if bad.any():  # folds that exist in the model but are not realizable (Hookean)
         ax.contourf(R, T, bad.astype(float), levels=[0.5, 1.5], colors=["white"], hatches=["xxx"])
-    ax.plot(r_c, p["T_max"], color="black", lw=1.2)
+    fin = np.isfinite(p["T_max"])
+    ax.plot(r_c[fin], p["T_max"][fin], color="black", lw=1.2, label=TMAX_LABEL)
     for mu, ls in zip(RELEASE_MU, ("--", ":"), strict=True):
-        ax.plot(r_c, p["release"][mu], ls, color="black", lw=1.3)
+        rel = p["release"][mu]
+        ok = np.isfinite(rel)  # none where the pocket cannot hold at rest
+        ax.plot(r_c[ok], rel[ok], ls, color="black", lw=1.3, label=_release_label(mu))
     if p["lock"] is not None:
         ax.axvspan(r_c[0], p["lock"], facecolor="0.45", hatch="\\\\", edgecolor="0.3")
     ax.axvspan(*TRICK_RANGE, facecolor="none", edgecolor="#d62728", lw=1.2, ls="-.")
@@ -148,7 +156,6 @@ def _panel(ax, d, p):
 def build_runaway(d):
     """Four panels: red where a slip feeds itself (``d mu_c/d r_c > 0``: ejection), blue
     where it does not (re-stick or creep), grey where no fold exists (``T_ext > T_max``)."""
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     fig, axs = figure(2, 2, size=(10.5, 8.2), sharex=True, sharey=True)
@@ -156,12 +163,11 @@ def build_runaway(d):
         _panel(ax, d, p)
     for ax in axs[1]:
         ax.set_xlabel(r"$r_c$ (material radius on the coin edge; stretch on top $1/r_c$)")
-    for ax in axs[:, 0]:
+    for ax in axs.flat:
         ax.set_ylabel(r"edge tension $T_{ext}/T_0$")
-    handles = [
+    regions = [
         Patch(color="#fc9272", label=r"$d\mu_c/dr_c > 0$: slip feeds itself (ejection)"),
         Patch(color="#9ecae1", label=r"$d\mu_c/dr_c < 0$: slip starves (re-stick, creep)"),
-        Patch(color="0.85", label=r"no fold: $T_{ext} > T_{max}(r_c)$ (solid line)"),
         Patch(
             facecolor="white",
             hatch="xxx",
@@ -174,17 +180,18 @@ def build_runaway(d):
             edgecolor="0.3",
             label="no such sheet (Gent: beyond locking)",
         ),
-        Line2D(
-            [], [], color="black", ls="--", label=rf"release tension, $\mu_s$ = {RELEASE_MU[0]}"
-        ),
-        Line2D([], [], color="black", ls=":", label=rf"release tension, $\mu_s$ = {RELEASE_MU[1]}"),
         Patch(facecolor="none", edgecolor="#d62728", ls="-.", label="the trick's range of $r_c$"),
     ]
-    fig.legend(handles=handles, loc="outside lower center", ncol=3, fontsize=8.5, frameon=False)
+    lines = [ln for ln in axs[0, 1].lines if not ln.get_label().startswith("_")]
+    axs[0, 1].legend(handles=regions + lines, loc="upper right", fontsize=7.5, framealpha=0.9)
     fig.suptitle(
-        "Where is the release a runaway? The sign of $d\\mu_c/dr_c$ at fixed edge tension\n"
-        f"(paper Sect. 2.1.2; $r_m$ = {d['r_m']:g}): the slip starts on a release line; "
-        "in the blue region the next event is a re-stick or creep, not the ejection",
-        fontsize=10.5,
+        "Where is the release a runaway? The sign of $d\\mu_c/dr_c$ at fixed edge tension",
+        fontsize=11,
+    )
+    caption(
+        fig,
+        f"extra (paper Sect. 2.1.2, the subcritical claim): r_m = {d['r_m']:g}; a slip starts "
+        "on a release line; in the blue region the next event is a re-stick or creep, not "
+        "the ejection",
     )
     return fig

@@ -2,19 +2,141 @@
 
 from __future__ import annotations
 
+CAPTION_PT = 8.0  # caption font size (points)
 
-def figure(nrows=1, ncols=1, size=(6.4, 4.8), **kw):
-    """A constrained-layout Figure on the Agg canvas and its axes (a 2-D array)."""
+
+def blank(size=(6.4, 4.8)):
+    """An empty constrained-layout Figure on the Agg canvas (no pyplot state).
+
+    Parameters
+    ----------
+    size : tuple of float
+        Width and height in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=size, layout="constrained")
     FigureCanvasAgg(fig)
+    return fig
+
+
+def figure(nrows=1, ncols=1, size=(6.4, 4.8), **kw):
+    """A constrained-layout Figure on the Agg canvas and its axes (a 2-D array).
+
+    Parameters
+    ----------
+    nrows, ncols : int
+        The grid of axes.
+    size : tuple of float
+        Width and height in inches.
+    **kw
+        Passed to ``Figure.subplots`` (``sharex``, ``height_ratios``, ...).
+
+    Returns
+    -------
+    tuple
+        ``(fig, axs)``, ``axs`` a 2-D array of axes.
+    """
+    fig = blank(size)
     axs = fig.subplots(nrows, ncols, squeeze=False, **kw)
     return fig, axs
 
 
+def text_width(text, fontsize, **font):
+    """Width of one line of ``text`` in points (mathtext measured as such), with the
+    few per cent the rendered glyphs take beyond the outline.
+
+    Parameters
+    ----------
+    text : str
+        One line.
+    fontsize : float
+        Font size in points.
+    **font
+        Passed to ``FontProperties`` (``style``, ``weight``).
+
+    Returns
+    -------
+    float
+    """
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import text_to_path
+
+    prop = FontProperties(size=fontsize, **font)
+    ismath = text.count("$") >= 2 and text.count("$") % 2 == 0
+    w, _, _ = text_to_path.get_text_width_height_descent(text, prop, ismath=ismath)
+    return 1.05 * float(w)
+
+
+def wrap(fig, text, fontsize, frac=0.97, **font):
+    """``text`` wrapped to ``frac`` of the width of ``fig`` (existing line breaks
+    kept; a break never falls inside ``a = b`` or inside ``$...$``).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure the text goes on.
+    text : str
+        The text.
+    fontsize : float
+        Font size in points.
+    frac : float
+        Fraction of the figure width a line may take.
+    **font
+        As for :func:`text_width`.
+
+    Returns
+    -------
+    str
+    """
+    room = frac * fig.get_figwidth() * 72
+    out = []
+    for para in text.split("\n"):
+        words, line = _words(para), ""
+        for w in words:
+            trial = f"{line} {w}" if line else w
+            if line and text_width(trial, fontsize, **font) > room:
+                out.append(line)
+                line = w
+            else:
+                line = trial
+        out.append(line)
+    return "\n".join(out)
+
+
+def _words(para):
+    """Words to wrap: ``x = y`` and ``$...$`` stay in one piece."""
+    words = []
+    for w in para.split(" "):
+        if words and (w == "=" or words[-1].endswith("=") or words[-1].count("$") % 2):
+            words[-1] += " " + w
+        else:
+            words.append(w)
+    return [w for w in words if w]
+
+
 def caption(fig, text):
-    """A caption line under the axes (what is shown, where it comes from)."""
-    fig.get_layout_engine().set(rect=(0, 0.05, 1, 0.95))
-    fig.text(0.5, 0.01, text, ha="center", va="bottom", fontsize=8, style="italic")
+    """A caption under the axes (what is shown, where it comes from), wrapped to the
+    figure's width; the axes are laid out above it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A constrained-layout figure.
+    text : str
+        The caption.
+
+    Returns
+    -------
+    matplotlib.text.Text
+    """
+    text = wrap(fig, text, CAPTION_PT, style="italic")
+    n = text.count("\n") + 1
+    bottom = (n * 1.3 * CAPTION_PT + 6.0) / (fig.get_figheight() * 72)
+    fig.get_layout_engine().set(rect=(0, bottom, 1, 1 - bottom))
+    return fig.text(0.5, 0.01, text, ha="center", va="bottom", fontsize=CAPTION_PT, style="italic")

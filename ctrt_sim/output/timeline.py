@@ -155,31 +155,20 @@ def _event_list(ax, d):
 def _slip_panel(ac, d):
     """The slip and creep themselves: ``mu_c`` against ``r_c`` while the rubber slides."""
     fin = np.isfinite(d["mu_c"])
-    slip, creep = (d["phase"] == "slip") & fin, (d["phase"] == "creep") & fin
-    if not (slip.any() or creep.any()):
+    moving = ((d["phase"] == "slip") | (d["phase"] == "creep")) & fin
+    if not moving.any():
         ac.axis("off")
         ac.text(0.5, 0.5, "no slip in this push", ha="center", transform=ac.transAxes)
         return
-    if creep.any():
-        ac.plot(
-            d["r_c"][creep],
-            d["mu_c"][creep],
-            "o",
-            color="tab:orange",
-            ms=4,
-            zorder=3,
-            label=r"$\mu_c$ while creeping",
-        )
-    if slip.any():
-        ac.plot(
-            d["r_c"][slip],
-            d["mu_c"][slip],
-            ".",
-            color="tab:green",
-            ms=4,
-            zorder=3,
-            label=r"$\mu_c$ while slipping",
-        )
+    top = min(1.08 * float(np.nanmax(d["mu_c"][moving])), 3.0 * d["mu_s"])
+    shown = fin & (d["mu_c"] <= 0.96 * top)  # mu_c grows without bound as the fold vanishes
+    for phase, color, mk, label in (
+        ("creep", "tab:orange", "o", r"$\mu_c$ while creeping"),
+        ("slip", "tab:green", ".", r"$\mu_c$ while slipping"),
+    ):
+        sel = shown & (d["phase"] == phase)
+        if sel.any():
+            ac.plot(d["r_c"][sel], d["mu_c"][sel], mk, color=color, ms=4, zorder=3, label=label)
     for kw in _mu_lines(d).values():
         ac.axhline(**kw)
     ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
@@ -191,16 +180,12 @@ def _slip_panel(ac, d):
             ls=(0, (4, 2)),
             label=r"ejection: $T_{ext} = T_{max}(r_c)$",
         )
+    slip = (d["phase"] == "slip") & fin
     sub = ""
     if slip.any() and np.ptp(d["t"][slip]) < 1e-9:
         sub = f"\n(quasi-static, at frozen $T_{{ext}}$ = {d['T_ext'][slip][0]:.4f} $T_0$)"
     ac.set_title("the rubber sliding over the coin's edge" + sub, fontsize=9.5)
-    top = np.nanmax(d["mu_c"][slip | creep])
-    ac.set(
-        xlabel=r"$r_c$ (material radius at coin edge)",
-        ylabel=r"$\mu_c$",
-        ylim=(0, min(1.08 * top, 3.0 * d["mu_s"])),
-    )
+    ac.set(xlabel=r"$r_c$ (material radius at coin edge)", ylabel=r"$\mu_c$", ylim=(0, top))
     ac.legend(fontsize=7.5, loc="upper left")
     ac.grid(alpha=0.3)
 

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model.materials import get_material
+from ..output._mpl import blank
 from .map import PAPER_MU_LATEX_AL, PAPER_RC_RANGE, MapResult
 
 _TITLES = {
@@ -22,6 +23,8 @@ _TITLES = {
     "mooney-rivlin": "Mooney-Rivlin, $C_{{01}}/C_{{10}}$ = {C01_over_C10:g}",
     "gent": "Gent, $J_m$ = {J_m:g}",
 }
+# what bounds the release tension, where a model bounds it (see the README)
+_PLATEAU = {"neo-hookean": ": release below $T_0/4$ (its plateau at large stretch)"}
 GREY, ORANGE, DARK, FAILED = "#bdbdbd", "#f6c9a3", "#555555", "#ff4d4d"
 STAR = "#ff2fb0"
 
@@ -38,14 +41,58 @@ def _levels(res):
     return np.linspace(0.0, top, int(round(top / step)) * 2 + 1)
 
 
-def _contours(ax, rc, mus, d, levels):
+def _contours(ax, rc, mus, d, levels, avoid=()):
     T = _fill_for_contours(d["T_release"], d["outcome"])
     if not (np.isfinite(T).any() and len(rc) > 1 and len(mus) > 1):
         return None
     cf = ax.contourf(rc, mus, T, levels=levels, cmap="viridis")
     cs = ax.contour(rc, mus, T, levels=levels[::2][1:], colors="white", linewidths=0.6)
-    ax.clabel(cs, fmt="%.3g", fontsize=7, inline_spacing=2)
+    room = (d["outcome"] == "holds") & (_spacing(T, rc, mus, levels[2] - levels[0]) > 0.05)
+    spots = _label_spots(cs, rc, mus, room, avoid)
+    if spots:
+        ax.clabel(cs, fmt="%.3g", fontsize=7, inline_spacing=2, manual=spots)
     return cf
+
+
+def _spacing(T, rc, mus, step):
+    """Distance between neighbouring labelled contours (``step`` apart in T), as a
+    fraction of the axes, at every grid point."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d_mu, d_rc = np.gradient(T, mus, rc)
+        g = np.hypot(d_rc * np.ptp(rc), d_mu * np.ptp(mus))
+        return np.where(np.isfinite(g), step / g, 0.0)
+
+
+def _label_spots(cs, rc, mus, holds, avoid=(), margin=0.08, apart=0.14):
+    """One spot per contour level for its label, in data coordinates: on the contour,
+    inside the axes by ``margin`` (a fraction of the axes), clear of the paper's marks
+    along the top and of the latex line, where ``holds`` (the pocket holds and the
+    contours leave room for a label), at least ``apart``
+    from the other labels and from the points ``avoid``; as near mid-height as that
+    allows."""
+    x0, x1, y0, y1 = rc.min(), rc.max(), mus.min(), mus.max()
+    y_latex = (PAPER_MU_LATEX_AL - y0) / (y1 - y0)
+    spots = []
+    taken = [((x - x0) / (x1 - x0), (y - y0) / (y1 - y0)) for x, y in avoid]
+    for segs in cs.allsegs:
+        best = None
+        for seg in segs:
+            fx, fy = (seg[:, 0] - x0) / (x1 - x0), (seg[:, 1] - y0) / (y1 - y0)
+            ix = np.clip(np.searchsorted(rc, seg[:, 0]), 0, rc.size - 1)
+            iy = np.clip(np.searchsorted(mus, seg[:, 1]), 0, mus.size - 1)
+            ok = (fx > margin) & (fx < 1 - margin) & (fy > margin) & (fy < 0.84)
+            ok &= np.abs(fy - y_latex) > 0.06
+            ok &= holds[iy, ix]
+            for t in taken:
+                ok &= np.hypot(fx - t[0], fy - t[1]) > apart
+            if ok.any():
+                k = np.flatnonzero(ok)[np.argmin(np.abs(fy[ok] - 0.45))]
+                if best is None or abs(fy[k] - 0.45) < best[0]:
+                    best = (abs(fy[k] - 0.45), seg[k], (fx[k], fy[k]))
+        if best is not None:
+            spots.append(tuple(best[1]))
+            taken.append(best[2])
+    return spots
 
 
 def _cannot_hold(ax, rc, mus, d, mat):
@@ -124,12 +171,12 @@ def _panel(ax, res, k, levels, ncol):
     model, params = spec.materials[k]
     label = res.labels[k]
     d = res.data[label]
-    cf = _contours(ax, rc, mus, d, levels)
+    cf = _contours(ax, rc, mus, d, levels, [spec.mark] if spec.mark is not None else [])
     _mask_fill(ax, rc, mus, d["outcome"] == "not_realizable", ORANGE, "xx")
     _mask_fill(ax, rc, mus, d["outcome"] == "failed", FAILED, "..")
     _cannot_hold(ax, rc, mus, d, get_material(model, **params))
     _paper_marks(ax, rc, mus)
-    title = _title(model, params)
+    title = _title(model, params) + _PLATEAU.get(model, "")
     if spec.mark is not None:
         ax.plot(*spec.mark, marker="*", ms=13, mfc=STAR, mec="white", mew=0.8, zorder=5)
         title += "\n" + _mark_text(res.marks.get(label), spec.T0_N_per_m)
@@ -194,25 +241,23 @@ def _suptitle(fig, spec):
     )
 
 
-def plot_map(res: MapResult, path: Path) -> None:
-    """Filled contours of the release tension, one panel per material, written to ``path``."""
-    import matplotlib
+def map_figure(res: MapResult):
+    """The figure of :func:`plot_map`.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Parameters
+    ----------
+    res : MapResult
+        From :func:`ctrt_sim.sweep.map.compute_map`.
 
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     n = len(res.labels)
     ncol = 1 if n == 1 else 2
     nrow = math.ceil(n / ncol)
-    fig, axs = plt.subplots(
-        nrow,
-        ncol,
-        figsize=(6.0 * ncol + 1.6, 4.6 * nrow + 1.6),
-        squeeze=False,
-        sharex=True,
-        sharey=True,
-        layout="constrained",
-    )
+    fig = blank((6.0 * ncol + 1.6, 4.6 * nrow + 1.6))
+    axs = fig.subplots(nrow, ncol, squeeze=False, sharex=True, sharey=True)
     levels = _levels(res)
     cfs = [_panel(axs[k // ncol][k % ncol], res, k, levels, ncol) for k in range(n)]
     for k in range(n, nrow * ncol):
@@ -227,8 +272,45 @@ def plot_map(res: MapResult, path: Path) -> None:
             sec.set_ylabel(f"in N/m  ($T_0$ = {T0:.4g} N/m)", labelpad=2)
     _legend(fig, res)
     _suptitle(fig, res.spec)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _drop_cut_labels(fig)
+    return fig
+
+
+def _drop_cut_labels(fig):
+    """Remove any contour label that the laid-out axes would cut (a safety net: the
+    spots are chosen inside)."""
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        box = ax.get_window_extent(r)
+        for t in list(ax.texts):
+            if _is_clabel(ax, t):
+                e = t.get_window_extent(r)
+                if e.x0 < box.x0 or e.x1 > box.x1 or e.y0 < box.y0 or e.y1 > box.y1:
+                    t.remove()
+
+
+def _is_clabel(ax, t):
+    from matplotlib.contour import ContourSet
+
+    return any(isinstance(c, ContourSet) and t in c.labelTexts for c in ax.collections)
+
+
+def plot_map(res: MapResult, path: Path) -> None:
+    """Filled contours of the release tension, one panel per material, written to ``path``.
+
+    Parameters
+    ----------
+    res : MapResult
+        The computed map.
+    path : Path
+        The ``.png`` to write (the caller writes it atomically).
+
+    Returns
+    -------
+    None
+    """
+    map_figure(res).savefig(path, dpi=110)
 
 
 def _inv(x):

@@ -1,17 +1,18 @@
 """Parameter sweeps over a base scene, on every local core or on a Dask cluster, and the
 "will the trick work?" map (:mod:`ctrt_sim.sweep.map`).
 
-A sweep file is plain TOML data, validated fully before anything runs or is written::
+A sweep file is plain TOML data, validated fully before anything runs or is written; it
+needs a ``[grid]``, a ``[map]``, or both::
 
     [sweep]
     name = "quarter: stretch x friction"   # optional (default: the file name)
-    base = "classic_quarter.toml"          # the base scene, relative to this file
+    base = "classic_quarter.toml"          # the base scene, relative to this file (with [grid])
     description = "..."                    # optional
 
     [grid]                                 # every combination of these values is one point
     "sheet.r_c" = { from = 0.2, to = 0.5, num = 4 }      # num evenly spaced values
     "friction.static" = [0.6, 0.8, 1.1]                   # or a list
-    "slip.drag" = { from = 0.01, to = 1.0, num = 5, scale = "log" }
+    "slip.drag" = { from = 0.01, to = 1.0, num = 5, scale = "log" }   # geometric spacing
     "material.model" = ["neo-hookean", "gent"]
     "push.steps[0].ramp_to" = 0.3                         # a single value: set for every point
     "push.speed" = [0.5, 1, 2]          # the whole push runs this many times faster
@@ -25,6 +26,11 @@ A sweep file is plain TOML data, validated fully before anything runs or is writ
     r_c = { from = 0.1, to = 0.7, num = 100 }
     mu_s = { from = 0.2, to = 1.4, num = 100 }
 
+Values: a list, a single value, or a range ``{ from, to, num }`` (``num`` values from
+``from`` to ``to``, both included; ``scale = "log"`` spaces them geometrically and the
+plot draws that parameter on a log axis). At most 10,000 values per key and 100,000
+points per grid; a value may not repeat.
+
 A grid key is ``table.key`` for any key a scene accepts (``sheet.r_c``, ``sheet.r_m``,
 ``friction.static``, ``friction.kinetic``, ``material.model``, ``material.J_m``,
 ``material.C01_over_C10``, ``slip.drag``, ``push.dt``, ``push.start``, ``solver.rtol``,
@@ -32,13 +38,35 @@ A grid key is ``table.key`` for any key a scene accepts (``sheet.r_c``, ``sheet.
 ``push.speed`` (every duration, hold and ``push.dt`` divided by it). Naming a table the
 base lacks adds it (``slip.drag`` turns on rate-dependent slip). When a point changes
 ``material.model``, base material parameters the new model does not take are dropped.
+``[scene]`` and ``[output]`` cannot be swept.
 
 Each point is the base scene with its values substituted and ``[output]`` removed (no
 animation), validated by :func:`ctrt_sim.scene_from_dict` and run by
 :func:`ctrt_sim.simulate`. A point that is invalid or fails is recorded with its
-error; the sweep goes on. Every finished point is appended (and flushed) to
-``OUT/sweep.csv`` at once; re-running with the same ``--out`` skips the points already
-there (keyed by their parameter values) and does the rest. Delete rows to recompute them.
+error; the sweep goes on.
+
+What is written into ``--out``:
+
+- ``sweep.csv`` (only with a ``[grid]``): one row per point, in grid order: the swept
+  keys (as written in the file), then ``status`` (``ok``, ``invalid``: the scene was
+  rejected, ``error``: the solver failed, ``crashed``: the worker died),
+  ``holds_at_rest`` (``mu_c(r_c, T_ext = 0) <= mu_s``), ``release_tension_T0``
+  (the edge tension at which the sheet slips, whether or not the push reaches it),
+  ``push_peak_T0``, ``released`` (the push reached it: a ``slip_start``),
+  ``release_t_s``, ``release_T_ext_T0``, ``ejected``, ``ejection_t_s``,
+  ``ejection_r_c``, ``n_events``, ``stop_reason``, ``release_tension_N_per_m`` (with
+  ``[units]``), ``run_time_s`` and ``error``. Every finished point is appended (and
+  flushed) at once; re-running with the same ``--out`` skips the points already there
+  (keyed by their parameter values) and does the rest. Delete rows to recompute them.
+- ``sweep.png`` (with a ``[grid]``): the release tension and the event times against
+  each swept number, one line per combination of the other parameters, and the outcome
+  of each push over the plane when exactly two numbers vary; a panel whose values are
+  the same at every point (or event times that follow from the release tension alone)
+  is not drawn but stated in the title.
+- ``map.csv`` and ``map.png`` (with a ``[map]``): see :mod:`ctrt_sim.sweep.map`.
+- ``sweep_summary.json``: the grid, the number of points by status, timings.
+
+A file with only a ``[map]`` runs no scene and writes no ``sweep.csv`` or ``sweep.png``.
 
 Executors: ``local`` (default) runs the points on a ``ProcessPoolExecutor`` with one
 process per core (``--workers N`` to change); ``dask`` runs them on an existing

@@ -224,7 +224,10 @@ def _check_figure(fig, name):
         for ln in lines:
             assert np.all(np.isfinite(np.asarray(ln.get_xydata(), float))), name
         assert ax.get_ylabel(), f"{name}: no y label"
-        assert ax.get_legend() is not None, f"{name}: no legend"
+        if ax.get_legend() is None:  # a panel may share the legend of its neighbour
+            own = {ln.get_label() for ln in lines if not ln.get_label().startswith("_")}
+            shown = {t.get_text() for a in axes if a.get_legend() for t in a.get_legend().texts}
+            assert own and own <= shown, f"{name}: no legend for {ax.get_title()!r}"
     assert any(ax.get_xlabel() for ax in axes), f"{name}: no x label"
     captions = [t.get_text() for t in fig.texts]
     assert any("paper Fig." in c or c.startswith("extra") for c in captions), name
@@ -279,8 +282,13 @@ def test_whole_set_from_a_plain_install(installed_copy):
 
 @pytest.mark.slow
 def test_every_figure_is_labelled_and_draws_only_finite_data():
+    from test_pictures import legend_markers_are_plotted, texts_inside_figure
+
     cache = {}
     for name, (data_fn, build_fn) in F.FIGURES.items():
         if data_fn not in cache:
             cache[data_fn] = data_fn()
-        _check_figure(build_fn(cache[data_fn]), name)
+        fig = build_fn(cache[data_fn])
+        _check_figure(fig, name)
+        texts_inside_figure(fig)  # nothing cut at the figure's edge, captions clear of axes
+        legend_markers_are_plotted(fig)  # a marker in a legend is on the plot, whole
