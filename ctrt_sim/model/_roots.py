@@ -13,6 +13,7 @@ import sys
 from ..errors import SolverError
 
 EPS = sys.float_info.epsilon
+HUGE = 1e300  # an infinite function value, for Brent's interpolation
 BRENT_RTOL = 4.0 * EPS  # as scipy.optimize.brentq: the finest relative tolerance that makes sense
 
 
@@ -52,18 +53,16 @@ def brent(
     Raises
     ------
     SolverError
-        If ``f(a)`` and ``f(b)`` have the same sign, a value is not finite, or
-        there is no convergence in ``maxiter`` steps.
+        If ``f(a)`` and ``f(b)`` have the same sign, a value is ``nan``, or there is
+        no convergence in ``maxiter`` steps. (An infinite value counts by its sign.)
     """
     xpre, xcur = float(a), float(b)
-    fpre = f(xpre) if fa is None else fa
-    fcur = f(xcur) if fb is None else fb
+    fpre = _signed(f(xpre) if fa is None else fa, what, xpre)
+    fcur = _signed(f(xcur) if fb is None else fb, what, xcur)
     if fpre == 0.0:
         return xpre
     if fcur == 0.0:
         return xcur
-    if not (math.isfinite(fpre) and math.isfinite(fcur)):
-        raise SolverError(f"{what}: the function is not finite at the ends [{a:.6g}, {b:.6g}]")
     if (fpre > 0) == (fcur > 0):
         raise SolverError(f"{what}: no sign change on [{a:.6g}, {b:.6g}]")
     xblk = fblk = spre = scur = 0.0
@@ -93,10 +92,16 @@ def brent(
             spre = scur = sbis
         xpre, fpre = xcur, fcur
         xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
-        fcur = f(xcur)
-        if not math.isfinite(fcur):
-            raise SolverError(f"{what}: the function is not finite at {xcur:.6g}")
+        fcur = _signed(f(xcur), what, xcur)
     raise SolverError(f"{what}: no convergence in {maxiter} iterations")
+
+
+def _signed(fx: float, what: str, x: float) -> float:
+    """``f(x)`` for Brent: an infinite value keeps its sign (as a huge number), ``nan`` is
+    an error (no sign to go by)."""
+    if math.isnan(fx):
+        raise SolverError(f"{what}: the function is not a number at {x:.6g}")
+    return math.copysign(HUGE, fx) if math.isinf(fx) else fx
 
 
 def secant(

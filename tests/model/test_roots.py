@@ -30,8 +30,10 @@ def test_brent_agrees_with_scipy(k):
 def test_brent_reports_what_it_cannot_do():
     with pytest.raises(SolverError, match="no sign change"):
         brent(lambda x: x * x + 1.0, -1.0, 1.0, what="test")
-    with pytest.raises(SolverError, match="not finite"):
+    with pytest.raises(SolverError, match="not a number"):
         brent(lambda x: math.nan, -1.0, 1.0)
+    # an infinite value counts by its sign (mu_c = inf where the fold vanishes)
+    assert brent(lambda x: math.inf if x < 0.25 else 0.5 - x, 0.0, 1.0) == pytest.approx(0.5)
     with pytest.raises(SolverError, match="no convergence"):
         brent(lambda x: (x - 0.3) ** 3, 0.0, 1.0, xtol=0.0, rtol=0.0, maxiter=3)
     assert brent(lambda x: x, 0.0, 1.0) == 0.0  # a root at an end
