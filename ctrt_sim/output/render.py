@@ -1,319 +1,304 @@
 """The release as an animation: GIF or MP4 by the file's extension.
 
-Left: a cross-section through the coin's axis, to scale in coin radii: the
-coin, region 1 across its top, the wrap around its edge, region 2 under it to
-the hole at ``R_h``, the fold, region 3 out to the held rim, the sheet coloured
-by its thickness ``h/h0``. Right: the push ``T_ext(t)`` and ``mu_c(t)`` against
-``mu_s`` and ``mu_k``, the present time marked; the phase is written on the
-frame. Every cascade sub-state gets a frame; the ejection shows the coin
-dropping. matplotlib and imageio are imported only here.
+Left: the cup, the coin and the rubber in a cross-section through the coin's
+axis (:mod:`._render_geometry` says what is to scale and what is a drawing
+choice; the caption on every frame says it too), with material marks at fixed
+radii ``r`` of the unstretched sheet and the push drawn as an arrow on the
+coin. Middle: a zoom on the coin's edge, where the rubber slides, and the
+state's numbers. Right: the push ``T_ext(t)`` and the friction ``mu_c(t)``
+drawn up to the present, events marked as they happen. The clock is honest
+(:mod:`._render_schedule`): real time while the pocket holds, a frozen instant
+shown sub-state by sub-state for a quasi-static cascade, slowed-down real
+time for rate-dependent slip and for the coin's fall.
+
+Only the solved states of the run are drawn (``res.states``: nothing is solved
+again); the static parts are drawn once and the moving parts blitted over
+them. matplotlib, imageio and PIL are imported only when rendering.
 """
 
 from __future__ import annotations
 
-import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import _progress
+from . import _render_geometry as geo
+from ._render_schedule import END_HOLD_MS, Frame, event_rows, schedule
 
-GAP = 0.05  # drawing offset between sheet layers (coin radii); not to scale
-Z_BOT = -1.3  # bottom of the cup (coin radii)
-N_DROP = 16  # frames of the coin falling after ejection
-MAX_SLIP_FRAMES = 60
-
-
-def _frames(res, fps):
-    """Indices into ``res.rows`` to draw: the clock at ``fps`` plus every slip sub-state."""
-    rows = res.rows
-    slip = [i for i, r in enumerate(rows) if r["phase"] == "slip"]
-    if len(slip) > MAX_SLIP_FRAMES:
-        slip = [slip[int(j)] for j in np.linspace(0, len(slip) - 1, MAX_SLIP_FRAMES)]
-    keep = set(slip)
-    nxt = 0.0
-    for i, r in enumerate(rows):
-        if r["phase"] == "stick" and r["t_s"] >= nxt - 1e-12:
-            keep.add(i)
-            nxt = r["t_s"] + 1.0 / fps
-        if r["phase"] == "ejected":
-            keep.add(i)
-    return sorted(keep)
-
-
-def _section(e, p, tc):
-    """Polyline ``(x, z, h)`` of the right half of the sheet for state ``e`` (profile ``p``)."""
-    z1, z2, z3 = tc / 2 + GAP / 2, -(tc / 2 + GAP / 2), -(tc / 2 + 1.5 * GAP)
-    xs, zs, hs = [], [], []
-    m1, m2, m3 = (p.region == k for k in (1, 2, 3))
-    xs += list(p.R[m1])
-    zs += [z1] * m1.sum()
-    hs += list(p.thickness[m1])
-    th = np.linspace(math.pi / 2, -math.pi / 2, 12)  # wrap around the coin's edge
-    rad = tc / 2 + GAP / 2
-    xs += list(1 + rad * np.cos(th))
-    zs += list(rad * np.sin(th))
-    hs += [p.thickness[m1][-1]] * 6 + [p.thickness[m2][0]] * 6
-    xs += list(p.R[m2])
-    zs += [z2] * m2.sum()
-    hs += list(p.thickness[m2])
-    th = np.linspace(math.pi / 2, 3 * math.pi / 2, 10)  # the fold at the hole
-    xs += list(e.R_h + GAP / 2 * np.cos(th))
-    zs += list(-(tc / 2 + GAP) + GAP / 2 * np.sin(th))
-    hs += [p.thickness[m2][-1]] * 10
-    xs += list(p.R[m3])
-    zs += [z3] * m3.sum()
-    hs += list(p.thickness[m3])
-    return np.array(xs), np.array(zs), np.array(hs)
+N_PROF = 30  # profile points per region of each drawn state
+LOG_BELOW = 0.3  # a thinner sheet gets a logarithmic colour scale
+SIZE = (10.4, 5.76)  # inches: 1040 x 576 pixels at the default 100 dpi
+RC = {
+    "font.size": 10,
+    "axes.titlesize": 10,
+    "axes.labelsize": 10,
+    "xtick.labelsize": 9,
+    "ytick.labelsize": 9,
+    "legend.fontsize": 9,
+}
+RECTS = {
+    "main": [0.072, 0.205, 0.33, 0.57],
+    "inset": [0.462, 0.48, 0.215, 0.275],
+    "cbar": [0.47, 0.195, 0.2, 0.022],
+    "push": [0.77, 0.555, 0.172, 0.22],
+    "mu": [0.77, 0.205, 0.172, 0.22],
+}
 
 
-def _segments(x, z):
-    pts = np.column_stack([x, z])
-    return np.stack([pts[:-1], pts[1:]], axis=1)
+@dataclass
+class Plan:
+    """What to draw, computed before any figure exists (no matplotlib, no solves).
+
+    Attributes
+    ----------
+    frames : list of Frame
+        The schedule.
+    world : World
+        The fixed frame of the picture.
+    drawn : dict
+        Row index -> :class:`~._render_scene.Drawn`, one per drawn state.
+    h_min : float
+        Thinnest sheet of the run (``h/h0``, for the colour scale).
+    T_peak : float
+        Largest edge tension (T0), for the arrow's length.
+    ev_rows : list of int
+        The row from which each event is shown.
+    z_ej, z_floor : float
+        The coin's height at the ejection and at rest on the cup's bottom.
+    t_ej : float or None
+        Time of the ejection (s).
+    """
+
+    frames: list
+    world: object
+    drawn: dict
+    h_min: float
+    T_peak: float
+    ev_rows: list
+    z_ej: float
+    z_floor: float
+    t_ej: float | None
 
 
-class _Movie:
-    """The figure and its moving parts; :meth:`state_frame` and :meth:`drop_frame` draw
-    one frame each and return it as an RGB array."""
+def _state(res, i):
+    return res.states[i] if i < len(res.states) else None
 
-    def __init__(self, res, fps, dpi, profiles, rims):
-        import matplotlib
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+def make_plan(res, fps: int) -> Plan:
+    """The frames of ``res`` and the drawing of each state they show (profiles only)."""
+    from ._render_scene import MARK_STEP, drawn
 
-        self.plt, self.res, self.sc = plt, res, res.scene
-        sc = self.sc
-        self.tc = (
-            sc.units.coin_thickness_mm / sc.units.coin_radius_mm
-            if sc.units and sc.units.coin_thickness_mm
-            else 0.14
+    sc, rows = res.scene, res.rows
+    need = sorted({f.row for f in schedule(rows, fps) if f.row is not None})
+    need = [i for i in need if _state(res, i) is not None]
+    profs = {i: res.states[i].profile(N_PROF) for i in need}
+    main = RECTS["main"]
+    w = geo.make_world(
+        sc.units,
+        [float(profs[i].R[-1]) for i in need],
+        [res.states[i].R_h for i in need],
+        sc.r_m,
+        main[3] * SIZE[1] / (main[2] * SIZE[0]),
+    )
+    r_marks = geo.marks(MARK_STEP, sc.r_m)
+    dr = {i: drawn(res.states[i], profs[i], w, r_marks) for i in need}
+    z_ej = dr[need[-1]].zc if need else w.tc / 2
+    z_floor = -w.depth + w.tc / 2
+    fall_s = geo.fall_time_s(z_ej - z_floor, sc.units) if res.ejected else None
+    frames = [f for f in schedule(rows, fps, fall_s) if f.row is None or f.row in dr]
+    if not frames:  # nothing was solved: one frame of the empty cup
+        frames = [Frame(None, "end", END_HOLD_MS, None, fall=1.0)]
+    h_min = min((float(np.min(p.thickness)) for p in profs.values()), default=0.1)
+    T_vals = [r["T_ext_T0"] for r in rows] + [sc.push.peak]
+    ej = res.first("ejection")
+    return Plan(
+        frames,
+        w,
+        dr,
+        min(h_min, 0.99),
+        max(T_vals),
+        event_rows(rows, res.events),
+        z_ej,
+        z_floor,
+        None if ej is None else ej.t,
+    )
+
+
+def caption_text(res, plan: Plan) -> str:
+    """The caption of every frame: what is drawn to scale and what is a drawing choice."""
+    from ._render_text import caption
+
+    return caption(plan.world, res.scene.units, res.scene.r_c)
+
+
+def thickness_ticks(h_min: float) -> list[float]:
+    """At most five round ticks of the thickness colour bar over ``[h_min, 1]``."""
+    if h_min >= LOG_BELOW:
+        return [float(v) for v in np.linspace(h_min, 1.0, 4).round(2)]
+    nice = [v * 10.0**k for k in range(-4, 1) for v in (1, 2, 5)]
+    ticks = [v for v in nice if h_min <= v <= 1.0]
+    step = -(-len(ticks) // 5)
+    return ticks[::-1][::step][::-1]
+
+
+class Movie:
+    """The figure: static parts drawn once, moving parts blitted over them per frame."""
+
+    def __init__(self, res, plan: Plan, dpi: int):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.colors import LogNorm, Normalize
+        from matplotlib.figure import Figure
+
+        from ._render_panels import Panels
+        from ._render_scene import SceneView
+
+        self.res, self.plan, sc = res, plan, res.scene
+        self.fig = fig = Figure(figsize=SIZE, dpi=dpi)
+        self.canvas = FigureCanvasAgg(fig)
+        norm = (LogNorm if plan.h_min < LOG_BELOW else Normalize)(vmin=plan.h_min, vmax=1.0)
+        self.scene = SceneView(fig, plan.world, sc, norm, (RECTS["main"], RECTS["inset"]))
+        self.panels = Panels(fig, (RECTS["push"], RECTS["mu"]), res, plan.ev_rows)
+        self._texts(norm)
+        self.bg = None
+
+    def _texts(self, norm):
+        from matplotlib.cm import ScalarMappable
+
+        from ._render_text import title_lines
+
+        fig, sc = self.fig, self.res.scene
+        name, params = title_lines(sc)
+        fig.text(0.5, 0.985, name, ha="center", va="top", fontsize=12, weight="bold")
+        fig.text(0.5, 0.945, params, ha="center", va="top", fontsize=10)
+        cb = fig.colorbar(
+            ScalarMappable(norm=norm, cmap="viridis"),
+            cax=fig.add_axes(RECTS["cbar"]),
+            orientation="horizontal",
+            ticks=thickness_ticks(norm.vmin),
+            format="%g",
         )
-        hmin = min(float(np.min(p.thickness)) for p in profiles.values()) if profiles else 0.1
-        R_max = max(rims.values()) if rims else sc.r_m
-        self.fig = plt.figure(figsize=(10, 5), dpi=dpi)
-        gs = self.fig.add_gridspec(
-            2,
-            2,
-            width_ratios=[1.35, 1],
-            left=0.08,
-            right=0.98,
-            top=0.88,
-            bottom=0.1,
-            wspace=0.22,
-            hspace=0.45,
-        )
-        self.ax = self.fig.add_subplot(gs[:, 0])
-        self.axT = self.fig.add_subplot(gs[0, 1])
-        self.axm = self.fig.add_subplot(gs[1, 1])
-        self.fig.suptitle(
-            f"{sc.name}  ({sc.material!r}, r_c = {sc.r_c:g}, mu_s = {sc.mu_s:g}, "
-            f"mu_k = {sc.mu_k:g}" + (f", drag = {sc.drag:g}" if sc.drag else "") + ")",
-            fontsize=10,
-        )
-        self._section_axes(R_max, hmin)
-        self._push_panel()
-        self._mu_panel()
+        cb.ax.minorticks_off()
+        cb.set_label("sheet thickness h / h0 (colour of the sheet)")
+        cap = caption_text(self.res, self.plan)
+        fig.text(0.5, 0.008, cap, ha="center", va="bottom", fontsize=9, style="italic")
+        from ._render_sprites import SpriteText
 
-    def _section_axes(self, R_max, hmin):
-        from matplotlib.collections import LineCollection
-        from matplotlib.patches import Rectangle
+        def txt(xy, **kw):
+            t = SpriteText(xy, transform=fig.transFigure, va="top", **kw)
+            fig.add_artist(t)
+            return t
 
-        ax, tc = self.ax, self.tc
-        ax.set_xlim(-R_max - 0.15, R_max + 0.15)
-        ax.set_ylim(Z_BOT - 0.1, 0.45)
-        ax.set_aspect("equal")
-        ax.set_xlabel(r"deformed radius $R/R_c$ (to scale)")
-        ax.set_ylabel(r"height $z/R_c$")
-        ax.set_title(
-            "cross-section through the coin's axis\n(sheet layers drawn apart)", fontsize=9
-        )
-        self.coin = Rectangle((-1, -tc / 2), 2, tc, color="0.55", zorder=3)
-        ax.add_patch(self.coin)
-        (self.cup_l,) = ax.plot([], [], color="0.3", lw=2)
-        (self.cup_r,) = ax.plot([], [], color="0.3", lw=2)
-        ax.plot([-R_max, R_max], [Z_BOT, Z_BOT], color="0.3", lw=2)
-        norm = self.plt.Normalize(vmin=hmin, vmax=1.0)
-        self.lc = LineCollection([], cmap="viridis", norm=norm, lw=4, zorder=4)
-        ax.add_collection(self.lc)
-        (self.relaxed,) = ax.plot([], [], color="0.5", lw=2, ls="--", zorder=4)
-        cb = self.fig.colorbar(self.lc, ax=ax, orientation="horizontal", fraction=0.05, pad=0.14)
-        cb.set_label(r"sheet thickness $h/h_0$")
-        self.phase_txt = ax.text(
-            0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=11, weight="bold"
-        )
-        self.state_txt = ax.text(
-            0.5,
-            0.06,
-            "",
-            transform=ax.transAxes,
-            va="bottom",
-            ha="center",
-            fontsize=8,
-            family="monospace",
-        )
+        self.banner = txt((0.072, 0.9), size=12, weight="bold")
+        self.clock = txt((0.072, 0.862), size=10, mono=True)
+        self.state = txt((0.462, 0.415), size=9.5, mono=True)
 
-    def _push_panel(self):
-        rows, sc, axT = self.res.rows, self.sc, self.axT
-        self.t_all = np.array([r["t_s"] for r in rows])
-        T_all = np.array([r["T_ext_T0"] for r in rows])
-        t_push = np.linspace(0, sc.push.duration, 400)
-        axT.plot(
-            t_push, [sc.push.T_ext(t) for t in t_push], color="0.7", lw=1, label="push profile"
-        )
-        axT.plot(self.t_all, T_all, color="tab:blue", lw=1.5, label="simulated")
-        rel = self.res.first("slip_start")
-        if rel:
-            axT.axhline(rel.T_ext, color="tab:red", ls=":", lw=1, label="release tension")
-        axT.set(xlabel="time $t$ (s)", ylabel=r"edge tension $T_{ext}/T_0$", title="the push")
-        axT.legend(fontsize=7, loc="upper left")
-        (self.tT,) = axT.plot([], [], "o", color="k")
-        self.tline = axT.axvline(0, color="k", lw=0.8)
+    def artists(self):
+        """Every moving artist, in drawing order."""
+        return [
+            *self.scene.artists(),
+            *self.panels.artists(),
+            self.banner,
+            self.clock,
+            self.state,
+        ]
 
-    def _mu_panel(self):
-        rows, sc, axm, t_all = self.res.rows, self.sc, self.axm, self.t_all
-        mu_all = np.array([np.nan if r["mu_c"] is None else r["mu_c"] for r in rows])
-        mu_fin = mu_all[np.isfinite(mu_all)]
-        # show the cascade's rise (mu_c grows without bound as the fold vanishes): cap at 6
-        top = min(1.05 * float(mu_fin.max()) if mu_fin.size else 0, 6.0)
-        self.mu_top = max(1.5, 2.0 * sc.mu_s, top)
-        stick = np.array([r["phase"] == "stick" for r in rows])
-        axm.plot(
-            t_all[stick], mu_all[stick], ".", ms=2, color="tab:green", label=r"$\mu_c$ (stick)"
-        )
-        axm.plot(
-            t_all[~stick],
-            mu_all[~stick],
-            ".",
-            ms=3,
-            color="tab:purple",
-            label=r"$\mu_c$ (slip cascade)",
-        )
-        axm.axhline(sc.mu_s, color="tab:red", ls="--", lw=1, label=rf"$\mu_s$ = {sc.mu_s:g}")
-        if sc.mu_k != sc.mu_s:
-            axm.axhline(sc.mu_k, color="tab:orange", ls=":", lw=1, label=rf"$\mu_k$ = {sc.mu_k:g}")
-        axm.set(
-            xlabel="time $t$ (s)",
-            ylabel=r"required friction $\mu_c$",
-            ylim=(0, self.mu_top),
-            xlim=self.axT.get_xlim(),
-            title=r"capstan: holds while $\mu_c \leq \mu$",
-        )
-        axm.legend(fontsize=7, loc="upper left", ncol=2)
-        (self.mdot,) = axm.plot([], [], "o", color="k")
-        self.mline = axm.axvline(0, color="k", lw=0.8)
+    def _words(self, f: Frame, i: int, d):
+        from ._render_text import banner, clock, state_lines
 
-    def _cup(self, Rm):
-        z = -(self.tc / 2 + 1.5 * GAP)
-        self.cup_l.set_data([-Rm, -Rm], [Z_BOT, z])
-        self.cup_r.set_data([Rm, Rm], [Z_BOT, z])
-
-    def _grab(self):
-        self.fig.canvas.draw()
-        return np.asarray(self.fig.canvas.buffer_rgba())[..., :3].copy()
-
-    def clock(self, r):
-        t = r["t_s"]
-        self.tline.set_xdata([t, t])
-        self.mline.set_xdata([t, t])
-        self.tT.set_data([t], [r["T_ext_T0"]])
-
-    def state_frame(self, r, e, profile, rim):
-        """One frame of a folded state ``e`` (row ``r`` of the time series)."""
-        t = r["t_s"]
-        x, z, h = _section(e, profile, self.tc)
-        self.lc.set_segments(np.concatenate([_segments(x, z), _segments(-x, z)]))
-        self.lc.set_array(np.concatenate([0.5 * (h[1:] + h[:-1])] * 2))
-        self._cup(rim)
-        self.mdot.set_data([t], [min(e.mu_c, self.mu_top * 0.98)])
-        stick = r["phase"] == "stick"
-        self.phase_txt.set_text(
-            "STICK: the pocket holds" if stick else "SLIP: rubber slides over the coin's edge"
+        pairs = list(zip(self.res.events, self.plan.ev_rows, strict=True))
+        seen = [ev.kind for ev, r in pairs if r <= i]
+        starts = [k for k in seen if k in ("slip_start", "back_slip")]
+        now = next((ev.kind for ev, r in pairs if r == i and f.row is not None), "")
+        back = bool(starts) and starts[-1] == "back_slip"
+        txt, color = banner(f, self.res, "restick" in seen, back, now)
+        self.banner.set_text(txt)
+        self.banner.set_color(color)
+        row = (
+            self.res.rows[i]
+            if self.res.rows
+            else {"t_s": 0.0, "T_ext_T0": 0.0, "r_c": self.res.scene.r_c}
         )
-        self.phase_txt.set_color("tab:green" if stick else "tab:purple")
-        self.state_txt.set_text(
-            f"t = {t:.4f} s   T_ext = {r['T_ext_T0']:.4f} T0\n"
-            f"r_c = {e.r_c:.4f}   R_h = {e.R_h:.4f}   mu_c = {e.mu_c:.3f}"
-        )
-        return self._grab()
+        units = self.res.scene.units
+        self.clock.set_text(clock(f, row["t_s"], self.plan.t_ej, self.plan.world, units))
+        e = _state(self.res, i) if d is not None else None
+        self.state.set_text(state_lines(row, e, d.zc if d else 0.0, self.res.scene.units))
 
-    def drop_frames(self, Rm):
-        """The frames of the coin falling after ejection."""
-        ej, tc = self.res.first("ejection"), self.tc
-        self.lc.set_segments([])
-        self.relaxed.set_data([-Rm, Rm], [0.0, 0.0])
-        self._cup(Rm)
-        self.state_txt.set_position((0.5, 0.9))  # under the banner, above the relaxed sheet
-        self.state_txt.set_va("top")
-        self.state_txt.set_fontsize(7)
-        self.phase_txt.set_text("EJECTED: the coin drops into the cup")
-        self.phase_txt.set_color("tab:red")
-        self.state_txt.set_text(
-            f"t = {ej.t:.4f} s   T_ext = {ej.T_ext:.4f} T0   r_c = {ej.r_c:.4f}\n"
-            "fold gone: the sheet relaxes, unfolded (dashed)"
-        )
-        for j in range(N_DROP):
-            u = (j + 1) / N_DROP
-            self.coin.set_y(-tc / 2 - 0.12 + (Z_BOT + tc / 2 + 0.12) * u * u)
-            yield self._grab()
+    def update(self, f: Frame) -> bool:
+        """Set every moving artist for frame ``f``; True if the background must be redrawn."""
+        p, last = self.plan, max(len(self.res.rows) - 1, 0)
+        i = last if f.row is None else f.row
+        d = p.drawn.get(f.row) if f.row is not None else None
+        if d is not None:
+            moved = self.scene.follow(d.zc)
+            self.scene.show_state(d, self.res.rows[i]["T_ext_T0"], p.T_peak)
+        else:
+            z = geo.fall_z(p.z_ej, p.z_floor, f.fall or 0.0) if self.res.ejected else p.z_ej
+            moved = self.scene.follow(z)
+            note = "the coin is free of the rubber" if self.res.ejected else ""
+            self.scene.show_relaxed(z, self.res.scene.r_m, note)
+        if self.res.rows:
+            self.panels.update(i)
+        self._words(f, i, d)
+        return moved
 
-    def close(self):
-        self.plt.close(self.fig)
+    def render(self, f: Frame) -> np.ndarray:
+        """The RGBA image of frame ``f`` (a copy of the canvas)."""
+        if self.update(f) or self.bg is None:
+            self.canvas.draw()
+            self.bg = self.canvas.copy_from_bbox(self.fig.bbox)
+        else:
+            self.canvas.restore_region(self.bg)
+        for a in self.artists():
+            self.fig.draw_artist(a)
+        return np.asarray(self.canvas.buffer_rgba()).copy()
 
 
-def render_animation(res, path, fps: int = 20, dpi: int = 80) -> None:
+def palette_samples(frames) -> list[int]:
+    """Indices of a few frames that together show every colour of the run."""
+    n = len(frames)
+    kinds = {}
+    for k, f in enumerate(frames):
+        kinds.setdefault(f.kind, k)
+    return sorted({0, n - 1, n // 2, *kinds.values()})
+
+
+def render_animation(res, path, fps: int = 20, dpi: int = 100) -> None:
     """Render a run to an animation, GIF or MP4 by the file's extension.
 
     Parameters
     ----------
     res : Result
-        A finished run (:func:`ctrt_sim.simulate`).
+        A finished run (:func:`ctrt_sim.simulate`); its solved states
+        (``res.states``) are drawn, none is solved again.
     path : str or Path
         ``.gif`` or ``.mp4``.
     fps : int
-        Frames per second of the clock.
+        Frames per second while the clock runs in real time.
     dpi : int
-        Resolution (the frame is 10 x 5 inches).
+        Resolution: the frame is 10.4 x 5.76 inches (1040 x 576 pixels at 100 dpi).
     """
-    from ..model.equilibrium import equilibrium
+    import matplotlib
 
-    sc = res.scene
-    kw = dict(material=sc.material, r_m=sc.r_m, rtol=max(sc.rtol, 1e-8))
-    rows = res.rows
-    idx = _frames(res, fps)
-    states = {
-        i: equilibrium(rows[i]["r_c"], rows[i]["T_ext_T0"], **kw)
-        for i in idx
-        if rows[i]["phase"] != "ejected"
-    }
-    # one profile and rim radius per drawn state (each is an integration)
-    profiles = {i: e.profile(60) for i, e in states.items()}
-    rims = {i: e.rim_radius() for i, e in states.items()}
-    movie = _Movie(res, fps, dpi, profiles, rims)
-    bar = _progress.bar("rendering", len(idx) + (N_DROP if res.ejected else 0), "frames")
-    frames = []
-    try:
-        for i in idx:
-            movie.clock(rows[i])
-            if i in states:
-                frames.append(movie.state_frame(rows[i], states[i], profiles[i], rims[i]))
-            bar.update()
-        if res.ejected:
-            drawn = [i for i in idx if i in rims]
-            for f in movie.drop_frames(rims[drawn[-1]] if drawn else sc.r_m * 1.25):
-                frames.append(f)
+    from ._render_encode import GifWriter, Mp4Writer, palette
+
+    plan = make_plan(res, fps)
+    gif = str(path).lower().endswith(".gif")
+    with matplotlib.rc_context(RC):
+        movie = Movie(res, plan, dpi)
+        try:
+            if gif:
+                pal = palette([movie.render(plan.frames[k]) for k in palette_samples(plan.frames)])
+                movie.scene.reset()
+                movie.bg = None
+                out = GifWriter(path, pal)
+            else:
+                out = Mp4Writer(path, fps)
+            bar = _progress.bar("rendering", len(plan.frames), "frames")
+            for f in plan.frames:
+                out.add(movie.render(f), f.ms)
                 bar.update()
-    finally:
-        bar.close()
-        movie.close()
-    _encode(frames, str(path), fps)
-
-
-def _encode(frames, path: str, fps: int) -> None:
-    import imageio.v2 as iio
-
-    if path.lower().endswith(".gif"):
-        iio.mimsave(path, frames, duration=1000.0 / fps, loop=0)
-    else:
-        with iio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=16) as w:
-            for f in frames:
-                w.append_data(f)
+            bar.close()
+            out.close()
+        finally:
+            movie.fig.clear()

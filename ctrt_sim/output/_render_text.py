@@ -1,0 +1,126 @@
+"""The words on the animation's frames: pure functions of the run and the frame.
+
+Names are the paper's (``r_c``, ``r_h``, ``R_h``, ``T_ext``, ``mu_c``); lengths
+in coin radii ``R_c`` and tensions in ``T0 = 4 G h0``, with millimetres and N/m
+beside them when the scene has ``[units]``.
+"""
+
+from __future__ import annotations
+
+PHASE_COLOR = {
+    "stick": "tab:green",
+    "cascade": "tab:purple",
+    "slip": "tab:purple",
+    "creep": "tab:orange",
+    "fall": "tab:red",
+    "end": "0.2",
+}
+MAX_NAME = 60
+
+
+def title_lines(sc) -> tuple[str, str]:
+    """The scene's name and its parameters (material, r_c, friction, slip model)."""
+    name = sc.name if len(sc.name) <= MAX_NAME else sc.name[: MAX_NAME - 1] + "…"
+    slip = f"rate-dependent slip, drag {sc.drag:g} T0 s" if sc.drag else "quasi-static slip"
+    return name, (
+        f"{sc.material!r} sheet, r_c = {sc.r_c:g} (stretch {1 / sc.r_c:.3g} on the coin), "
+        f"μ_s = {sc.mu_s:g}, μ_k = {sc.mu_k:g}, {slip}"
+    )
+
+
+def slip_label(res) -> str:
+    """What the sliding rows of this run are, for the legends (short)."""
+    return "rate slip" if res.scene.drag else "cascade"
+
+
+def banner(frame, res, after_restick: bool, back: bool, now: str = "") -> tuple[str, str]:
+    """The phase written on the frame, and its colour (``now``: an event at this frame)."""
+    k = frame.kind
+    if now == "restick" and k != "end":
+        return "RE-STICK: kinetic friction holds the rubber again", PHASE_COLOR["stick"]
+    if k == "stick":
+        txt = "STICK again: the pocket holds the coin" if after_restick else None
+        txt = txt or "STICK: the pocket holds the coin"
+    elif k in ("cascade", "slip"):
+        txt = (
+            "BACK-SLIP: the rubber slides back under the coin"
+            if back
+            else "SLIP: the rubber slides round the coin's edge"
+        )
+    elif k == "creep":
+        txt = "CREEP: the rubber creeps round the edge as the push rises"
+    elif k == "fall":
+        txt = "EJECTED: the pocket lets go, the coin falls"
+    elif res.ejected:
+        txt = "THROUGH THE RUBBER: the coin lies in the cup"
+    elif res.stop_reason == "end of push":
+        txt = "END OF PUSH: the pocket still holds the coin"
+    elif res.stop_reason.startswith("end of push"):
+        txt = "END OF PUSH: still slipping, the coin is held"
+    else:
+        txt = f"RUN STOPPED ({res.stop_reason}): the last state solved"
+    return txt, PHASE_COLOR[k]
+
+
+def clock(frame, t: float, t_ej: float | None, world=None, units=None) -> str:
+    """How the frame's time relates to the simulated time."""
+    k, s = frame.kind, frame.slow
+    if k == "stick":
+        pace = "real time" if s == 1 else f"played {1 / s:g}x faster"
+        return f"t = {t:.3f} s   ({pace})"
+    if k == "cascade":
+        n, m = frame.sub
+        return f"cascade at t = {t:.4f} s (one instant), slowed down: sub-state {n} of {m}"
+    if k in ("slip", "creep"):
+        pace = "real time" if s == 1 else f"slowed down {s:g}x"
+        return f"t = {t:.4f} s   ({pace}: {'rate-dependent slip' if k == 'slip' else 'creep'})"
+    if k == "fall":
+        if frame.fall_t is None:
+            return f"fall after t = {t_ej:.4f} s: an illustration (no [units]: no time scale)"
+        return f"t = {t_ej:.4f} s + {1000 * frame.fall_t:.0f} ms of free fall (slowed down {s:g}x)"
+    if frame.row is None and frame.fall_t is not None:
+        out = f"the coin reached the bottom {1000 * frame.fall_t:.0f} ms after the ejection"
+        if world is not None and units is not None and not world.depth_given:
+            out += f" (cup {world.depth * units.coin_radius_mm:.0f} mm deep, assumed)"
+        return out
+    return f"t = {t:.3f} s: the end"
+
+
+def state_lines(row, e, zc: float, units) -> str:
+    """The numbers of a drawn state: tension, the material on the edge, the hole, friction."""
+    T = row["T_ext_T0"]
+    lines = [f"T_ext {T:7.4f} T0" + (f" ({T * units.T0_N_per_m:.3g} N/m)" if units else "")]
+    if e is None:
+        lines += [
+            f"r_c   {row['r_c']:7.4f} at ejection",
+            "fold gone: the sheet",
+            "relaxes flat at the rim",
+        ]
+        return "\n".join(lines)
+    depth = max(-zc + 0.0, 0.0)
+    lines += [
+        f"r_c   {e.r_c:7.4f} (stretch {1 / e.r_c:.3g})",
+        f"r_h   {e.r_h:7.4f}",
+        f"R_h   {e.R_h:7.4f} (coin edge: 1)",
+        f"μ_c   {e.mu_c:7.3f}",
+        f"coin  {depth:5.2f} R_c"
+        + (f" ({depth * units.coin_radius_mm:.1f} mm)" if units else "")
+        + " down",
+    ]
+    return "\n".join(lines)
+
+
+def caption(world, units, r_c0: float) -> str:
+    """What is drawn to scale and what is a drawing choice (three lines)."""
+    scale = ["coin radius" + (" and thickness" if world.tc_given else "")]
+    if world.depth_given:
+        scale.append("cup depth" + (" (deepened to fit)" if world.deepened else ""))
+    choice = ["region 3 as a cone to a fixed rim (the model's sheet is flat)", "layers drawn apart"]
+    choice += [] if world.tc_given else ["coin thickness"]
+    choice += [] if world.depth_given else ["cup depth"]
+    return (
+        f"To scale, in coin radii R_c: {', '.join(scale)}, R(r) on and under the coin, "
+        "the hole R_h, region 3's developed length.\n"
+        f"Dots: marks at fixed material radii r (red: r = {r_c0:g}, on the coin's edge at t = 0).\n"
+        f"Drawing choices: {', '.join(choice)}, arrow length ~ T_ext."
+    )
