@@ -79,6 +79,7 @@ def test_mid_run_failure_stops_with_a_message_and_keeps_the_series(monkeypatch, 
         return real(*a, **k)
 
     monkeypatch.setattr(simmod, "equilibrium", flaky)
+    monkeypatch.setattr(importlib.import_module("ctrt_sim.sim.stepper"), "N_BATCH", 10**9)
     res = simulate(scene_from_dict(base_scene()))
     assert res.stop_reason == "error"
     assert "t = " in res.error and "r_c = " in res.error and "output row" in res.error

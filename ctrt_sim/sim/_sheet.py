@@ -11,7 +11,8 @@ import math
 
 from ..errors import BeyondLimitError, NoEquilibriumError, NotRealizableError
 from ..model.batch import equilibrium_batch
-from ..model.equilibrium import T_max, equilibrium, release_state
+from ..model.equilibrium import T_max, equilibrium, release_state, solver_for
+from ..model.state import make_state
 from . import cascade
 
 LIMIT_BISECTIONS = 60
@@ -32,6 +33,33 @@ class Sheet:
         if not e.valid:
             raise NotRealizableError(f"at r_c = {r_c:.6g}, T_ext = {T:.6g} T0: {e.reason}")
         return e
+
+    def states_at(self, r_c: float, Ts) -> list:
+        """The equilibria at one ``r_c`` and many ``T_ext`` (the batch solver), as
+        :class:`Equilibrium` objects; a state the batch cannot give is solved alone
+        (which says why)."""
+        d = equilibrium_batch(r_c, Ts, **self.kw)
+        solver = solver_for(self.material)
+        out = []
+        for k, T in enumerate(Ts):
+            if not d["valid"][k]:
+                out.append(self.state(r_c, T))
+                continue
+            out.append(
+                make_state(
+                    solver,
+                    self.material,
+                    r_c,
+                    float(d["r_h"][k]),
+                    float(d["R_h"][k]),
+                    float(T),
+                    float(d["T_top"][k]),
+                    float(d["T_bottom"][k]),
+                    self.kw["r_m"],
+                    self.kw["rtol"],
+                )
+            )
+        return out
 
     def mu(self, r_c: float, T: float) -> float:
         """``mu_c(r_c, T)``; ``inf`` where no fold exists (``T >= T_max(r_c)``)."""

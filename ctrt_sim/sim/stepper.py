@@ -33,6 +33,7 @@ from ..errors import (
     SolverError,
 )
 from ..model import capstan
+from ..model.batch import rim_radius_batch
 from . import cascade, creep
 from ._sheet import Sheet
 from .result import Event, Result
@@ -43,6 +44,7 @@ N_SUB = 40  # sub-states drawn through a long slip
 DR_DRAW = 0.05  # a slip this long in r_c gets all N_SUB sub-states; shorter ones fewer
 T_TIE = 1e-12  # T_ext this close to the release tension is the release tension
 MODEL_LIMIT = "not realizable"
+N_BATCH = 16  # a stick phase with this many output steps is solved as one batch
 MAX_PHASES = 100_000  # a guard: every phase ends at an event that moves time or r_c on
 
 
@@ -60,8 +62,9 @@ class Stepper:
         self.bar = _progress.bar(scene.name, len(self.times), "steps")
 
     # -- records ---------------------------------------------------------------------------
-    def row(self, t, T, r_c, e, phase):
-        """One row of the time series (``e`` the state, None after ejection)."""
+    def row(self, t, T, r_c, e, phase, rim=None):
+        """One row of the time series (``e`` the state, None after ejection; ``rim`` its
+        ``R(r_m)`` when known)."""
         sc = self.sc
         r = {
             "t_s": float(t),
@@ -79,7 +82,9 @@ class Stepper:
             r["edge_force_N"] = (
                 None
                 if e is None
-                else capstan.edge_force_N(T, T0, e.rim_radius(), sc.units.coin_radius_mm)
+                else capstan.edge_force_N(
+                    T, T0, e.rim_radius() if rim is None else rim, sc.units.coin_radius_mm
+                )
             )
         self.res.rows.append(r)
         self.res.states.append(e)
@@ -90,10 +95,20 @@ class Stepper:
         self.res.events.append(Event(kind, float(t), float(T), float(r_c), note))
 
     def solve(self, r_c, T):
-        """The state at ``(r_c, T)``, warm-started from the previous one."""
-        e = self.sheet.state(r_c, T, q_guess=self.q)
-        self.q = e.q
+        """The state at ``(r_c, T)``, warm-started: ``q = R_h/r_h`` predicted from the last
+        two states at the same ``r_c`` (linear in ``T_ext``), else the last one."""
+        e = self.sheet.state(r_c, T, q_guess=self._predict_q(r_c, T))
+        self.q = (r_c, T, e.q, self.q if self.q and self.q[0] == r_c else None)
         return e
+
+    def _predict_q(self, r_c, T):
+        if not self.q or self.q[0] != r_c:
+            return None
+        _, T1, q1, older = self.q
+        if older is None or older[1] == T1:
+            return q1
+        _, T0, q0, _ = older
+        return q1 + (q1 - q0) * (T - T1) / (T1 - T0)
 
     def out_times(self, t0, t1, first=False, last=False):
         """Output times in ``(t0, t1)``, with ``t0`` when ``first`` and ``t1`` when ``last``."""
@@ -160,11 +175,14 @@ class Stepper:
         else:
             t_on, note = push.first_exceed(min(level, limit or math.inf), t0), "mu_c reached mu_s"
         t_stop = push.duration if t_on is None else t_on
-        for t in self.out_times(t0, t_stop, first=first, last=t_on is None):
-            e = self.solve(r_c, push.T_ext(t))
+        times = self.out_times(t0, t_stop, first=first, last=t_on is None)
+        Ts = [push.T_ext(t) for t in times]
+        states = self._stick_states(r_c, Ts)
+        rims = self._rims(states) if self.sc.units and isinstance(states, list) else None
+        for k, (t, T, e) in enumerate(zip(times, Ts, states, strict=True)):
             if e.mu_c < -self.sc.mu_s:  # the bottom tension wins: back-slip
-                return self._back_slip(t, push.T_ext(t), r_c)
-            self.row(t, push.T_ext(t), r_c, e, "stick")
+                return self._back_slip(t, T, r_c)
+            self.row(t, T, r_c, e, "stick", None if rims is None else float(rims[k]))
         if t_on is None:
             self.res.stop_reason = "end of push"
             return t_stop, r_c, "end", None
@@ -179,6 +197,17 @@ class Stepper:
         if self.sc.drag is not None:
             return self._rate_slip(t_on, T_on, r_c, note)
         return self._slip(t_on, T_on, r_c, note)
+
+    def _stick_states(self, r_c, Ts):
+        """The states of a stick phase (``r_c`` frozen): all at once with the batch solver
+        when there are many (:data:`N_BATCH`), else one by one, warm-started."""
+        if len(Ts) < N_BATCH:  # one by one: a failure keeps the rows before it
+            return (self.solve(r_c, T) for T in Ts)
+        return self.sheet.states_at(r_c, Ts)
+
+    def _rims(self, states):
+        """``R(r_m)`` of many states at once (for the edge force with ``[units]``)."""
+        return rim_radius_batch([e.r_h for e in states], [e.R_h for e in states], **self.sheet.kw)
 
     def _back_slip(self, t, T, r_c):
         self.event("back_slip", t, T, r_c, "T_bottom > T_top exp(pi mu_s)")

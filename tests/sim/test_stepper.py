@@ -420,3 +420,22 @@ def test_rate_dependent_slip_converges_to_creep_as_drag_vanishes():
         errs.append(r.first("ejection").t - qs.first("ejection").t)
     assert all(e > 0 for e in errs) and errs[0] > errs[1] > errs[2]
     assert errs[2] < 5e-3
+
+
+def test_a_long_stick_phase_solved_as_one_batch_matches_the_step_by_step_one(monkeypatch):
+    import ctrt_sim.sim.stepper as stepper
+
+    d = base_scene(
+        push={"dt": 0.01, "steps": [{"ramp_to": 0.16, "duration": 1.6}]},
+        units={"coin_radius_mm": 12.13, "shear_modulus_MPa": 0.4, "thickness_mm": 0.2},
+    )
+    batched = simulate(scene_from_dict(d))
+    monkeypatch.setattr(stepper, "N_BATCH", 10**9)
+    one_by_one = simulate(scene_from_dict(d))
+    assert [e.as_dict() for e in batched.events] == [e.as_dict() for e in one_by_one.events]
+    assert len(batched.rows) == len(one_by_one.rows)
+    for a, b in zip(batched.rows, one_by_one.rows, strict=True):
+        assert a["phase"] == b["phase"] and a["t_s"] == b["t_s"]
+        for k in ("r_h", "R_h", "mu_c", "edge_force_N"):
+            if a[k] is not None:
+                assert a[k] == pytest.approx(b[k], rel=1e-7), k
