@@ -93,6 +93,21 @@ def make_figures(out, names=None, log=None, on_error=None) -> list[Path]:
 
     A model failure (:class:`CtrtError`) in one figure is passed to ``on_error(name,
     err)`` and the others are still made; without ``on_error`` it is raised.
+
+    Parameters
+    ----------
+    out : str or Path
+        The output folder.
+    names : list of str, optional
+        Keys of :data:`FIGURES`.
+    log : callable, optional
+        ``log(path)`` after each file.
+    on_error : callable, optional
+        ``on_error(name, err)``.
+
+    Returns
+    -------
+    list of Path
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

@@ -30,7 +30,23 @@ def _tmax_or_nan(r_c, material, r_m):
 def fold_end(T_ext, material, r_m=R_M_DEFAULT, lo=0.01, hi=0.999):
     """The ``r_c`` where ``T_max(r_c) = T_ext``: there ``r_h -> r_c`` and ``R_h -> 1``
     (the fold vanishes). ``1.0`` for ``T_ext = 0``; ``nan`` if ``T_ext`` exceeds
-    ``T_max`` everywhere in ``[lo, hi]``. ``T_max`` falls with ``r_c``."""
+    ``T_max`` everywhere in ``[lo, hi]``. ``T_max`` falls with ``r_c``.
+
+    Parameters
+    ----------
+    T_ext : float
+        The edge tension (T0).
+    material : str or Material
+        The sheet's material.
+    r_m : float
+        The held edge.
+    lo, hi : float
+        The range of ``r_c`` searched.
+
+    Returns
+    -------
+    float
+    """
     if T_ext <= 0.0:
         return 1.0
     grid = np.linspace(lo, hi, 40)
@@ -226,7 +242,19 @@ def release_locus(material, mu, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99, tol
 
 def crossings(locus, T_ext):
     """Where the stability limit ``locus`` meets the curve at ``T_ext``: the ``r_c``
-    with ``T_release(r_c) = T_ext`` (linear interpolation); ``(r_c, R_h)`` or None."""
+    with ``T_release(r_c) = T_ext`` (linear interpolation); ``(r_c, R_h)`` or None.
+
+    Parameters
+    ----------
+    locus : dict
+        From :func:`release_locus`.
+    T_ext : float
+        The curve's edge tension (T0).
+
+    Returns
+    -------
+    tuple of float or None
+    """
     x, T, R = locus["r_c"], locus["T_release"], locus["R_h"]
     f = T - T_ext
     idx = np.flatnonzero((f[:-1] > 0) & (f[1:] <= 0))
@@ -243,6 +271,21 @@ def profile_state(material, r_c, T_ext, *, r_m=R_M_DEFAULT, n=160):
     Returns ``dict(material, r_c, T_ext, r_h, R_h, mu_c, valid, reason, r, R, T_r,
     T_phi, thickness, region)``, or ``dict(..., valid=False, reason=...)`` without
     arrays when there is no equilibrium (``T_ext > T_max``).
+
+    Parameters
+    ----------
+    material : str or Material
+        The sheet's material.
+    r_c, T_ext : float
+        The state.
+    r_m : float
+        The held edge.
+    n : int
+        Points per region.
+
+    Returns
+    -------
+    dict
     """
     base = dict(material=str(material), r_c=float(r_c), T_ext=float(T_ext))
     try:
@@ -273,6 +316,21 @@ def mu_vs_rh(material, r_c, *, r_m=R_M_DEFAULT, n=160):
     Returns ``dict(r_c, r_h, mu_c, valid, r_h_rest, mu_rest)`` ordered by ``r_h``;
     ``valid`` is the model's flag (Hookean: False where the fold has ``R' >= 0``);
     an empty curve when ``r_c`` is beyond the material's limit.
+
+    Parameters
+    ----------
+    material : str or Material
+        The sheet's material.
+    r_c : float
+        Material radius on the coin's edge.
+    r_m : float
+        The held edge.
+    n : int
+        About how many states.
+
+    Returns
+    -------
+    dict
     """
     empty = dict(r_c=float(r_c), r_h=np.array([]), mu_c=np.array([]), valid=np.array([], bool))
     try:

@@ -40,7 +40,19 @@ def materials4():
 
 
 def fig06_data(tensions=TENSIONS, r_m=R_M):
-    """Fig. 6: Hookean ``R_h(r_c)`` for several ``T_ext``."""
+    """Fig. 6: Hookean ``R_h(r_c)`` for several ``T_ext``.
+
+    Parameters
+    ----------
+    tensions : sequence of float
+        The edge tensions of the curves (T0).
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     return dict(
         material="hookean",
         r_m=r_m,
@@ -49,7 +61,21 @@ def fig06_data(tensions=TENSIONS, r_m=R_M):
 
 
 def profiles_data(material="hookean", r_cs=PROFILE_RC, tensions=TENSIONS, r_m=R_M):
-    """Figs. 7-9: profiles (``R``, tensions, thickness) for panels ``r_c`` x ``T_ext``."""
+    """Figs. 7-9: profiles (``R``, tensions, thickness) for panels ``r_c`` x ``T_ext``.
+
+    Parameters
+    ----------
+    material : str or Material
+        The sheet's material.
+    r_cs, tensions : sequence of float
+        The panels' ``r_c`` and the curves' ``T_ext`` (T0).
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     return dict(
         material=material,
         r_m=r_m,
@@ -64,13 +90,41 @@ fig07_data = fig08_data = fig09_data = profiles_data
 
 
 def fig12_data(r_cs=FIG12_RC, r_m=R_M):
-    """Fig. 12: Hookean ``mu_c(r_h)`` for several ``r_c``, with validity flags."""
+    """Fig. 12: Hookean ``mu_c(r_h)`` for several ``r_c``, with validity flags.
+
+    Parameters
+    ----------
+    r_cs : sequence of float
+        The curves' ``r_c``.
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     return dict(r_m=r_m, curves=[mu_vs_rh("hookean", rc, r_m=r_m) for rc in r_cs])
 
 
 def models_profile_data(r_c, tensions=MODEL_TENSIONS, models=("hookean", "neo-hookean"), r_m=R_M):
     """Figs. 13 (``r_c = 0.5``), 14 (``r_c = 0.2``): ``R(r)`` of several models at
-    each ``T_ext`` (one panel per tension)."""
+    each ``T_ext`` (one panel per tension).
+
+    Parameters
+    ----------
+    r_c : float
+        Material radius on the coin's edge.
+    tensions : sequence of float
+        One panel per ``T_ext`` (T0).
+    models : sequence of str
+        The materials compared.
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     mats = dict(materials4())
     return dict(
         r_c=r_c,
@@ -160,7 +214,19 @@ def fig15_data(r_m=R_M, T_ext=0.0, band=CTRT_RANGE, limit=0.2):
 
 
 def fig16_data(r_cs=FIG16_RC, r_m=R_M):
-    """Fig. 16: ``mu_c(r_h)`` for several ``r_c``, Hookean and neo-Hookean."""
+    """Fig. 16: ``mu_c(r_h)`` for several ``r_c``, Hookean and neo-Hookean.
+
+    Parameters
+    ----------
+    r_cs : sequence of float
+        The curves' ``r_c``.
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     return dict(
         r_m=r_m,
         hookean=[mu_vs_rh("hookean", rc, r_m=r_m) for rc in r_cs],
@@ -170,7 +236,23 @@ def fig16_data(r_cs=FIG16_RC, r_m=R_M):
 
 def fig17_data(tensions=TENSIONS, mus=FIG17_MU, r_m=R_M, material="neo-hookean"):
     """Fig. 17: neo-Hookean ``R_h(r_c)`` at several ``T_ext`` (solid) and the
-    stability limits ``mu_c = mu`` (dashed), with their crossings (release points)."""
+    stability limits ``mu_c = mu`` (dashed), with their crossings (release points).
+
+    Parameters
+    ----------
+    tensions : sequence of float
+        The curves' ``T_ext`` (T0).
+    mus : sequence of float
+        The friction coefficients of the stability limits.
+    r_m : float
+        The held edge.
+    material : str or Material
+        The sheet's material.
+
+    Returns
+    -------
+    dict
+    """
     curves = [rh_vs_rc(material, T, r_m=r_m) for T in tensions]
     loci = [release_locus(material, mu, r_m=r_m) for mu in mus]
     cross = [
@@ -186,7 +268,19 @@ def fig17_data(tensions=TENSIONS, mus=FIG17_MU, r_m=R_M, material="neo-hookean")
 
 
 def materials_rh_data(tensions=(0.0, 0.10), r_m=R_M):
-    """Extra: ``R_h(r_c)`` for the four materials, one panel per ``T_ext``."""
+    """Extra: ``R_h(r_c)`` for the four materials, one panel per ``T_ext``.
+
+    Parameters
+    ----------
+    tensions : sequence of float
+        One panel per ``T_ext`` (T0).
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     return dict(
         r_m=r_m,
         panels=[
@@ -197,7 +291,19 @@ def materials_rh_data(tensions=(0.0, 0.10), r_m=R_M):
 
 
 def materials_mu_data(r_cs=(0.5, 0.3), r_m=R_M):
-    """Extra: ``mu_c(r_h)`` for the four materials, one panel per ``r_c``."""
+    """Extra: ``mu_c(r_h)`` for the four materials, one panel per ``r_c``.
+
+    Parameters
+    ----------
+    r_cs : sequence of float
+        One panel per ``r_c``.
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     return dict(
         r_m=r_m,
         panels=[
@@ -209,7 +315,21 @@ def materials_mu_data(r_cs=(0.5, 0.3), r_m=R_M):
 
 def materials_release_data(mus=(0.6, 1.1), r_m=R_M, n=60):
     """Extra: release tension ``T_release(r_c)`` (``mu_c = mu_s``) for the four
-    materials and the largest tension a fold carries, ``T_max(r_c)``."""
+    materials and the largest tension a fold carries, ``T_max(r_c)``.
+
+    Parameters
+    ----------
+    mus : sequence of float
+        One panel per static friction.
+    r_m : float
+        The held edge.
+    n : int
+        Points along ``r_c`` before refinement.
+
+    Returns
+    -------
+    dict
+    """
     out = dict(r_m=r_m, mus=mus, release={}, tmax={})
     r_c = np.linspace(0.05, 0.95, n)
     for k, m in materials4():
@@ -221,7 +341,21 @@ def materials_release_data(mus=(0.6, 1.1), r_m=R_M, n=60):
 
 
 def materials_profile_data(r_cs=(0.5, 0.3), T_ext=0.10, r_m=R_M):
-    """Extra: ``R(r)`` for the four materials (like Figs. 13/14 (b))."""
+    """Extra: ``R(r)`` for the four materials (like Figs. 13/14 (b)).
+
+    Parameters
+    ----------
+    r_cs : sequence of float
+        One panel per ``r_c``.
+    T_ext : float
+        The edge tension (T0).
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+    """
     return dict(
         T_ext=T_ext,
         r_m=r_m,

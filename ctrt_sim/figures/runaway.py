@@ -50,6 +50,19 @@ def slope_map(model, params, r_c, s, r_m=R_M_DEFAULT):
 
     Returns ``dict(T, mu_c, slope, T_max)`` (``T`` the grid's tensions), ``nan`` where
     a state is not realizable or beyond the material's limit.
+
+    Parameters
+    ----------
+    model : str
+        A catalogue name.
+    params : dict
+        Its parameters.
+    r_c : ndarray
+        Material radii (columns).
+    s : ndarray
+        ``T_ext / T_max`` in ``[0, 1)`` (rows).
+    r_m : float
+        The held edge.
     """
     mat = get_material(model, **params)
     tmax = np.full(len(r_c), np.nan)
@@ -81,6 +94,13 @@ def runaway_data(n_r: int = 72, n_s: int = 36, r_m: float = R_M_DEFAULT) -> dict
     :data:`RELEASE_MU` to the release tension against ``r_c`` (``nan`` where the pocket
     cannot hold at rest) and ``boundary_at_rest`` is the largest ``r_c`` where ``mu_c``
     falls with ``r_c`` at ``T_ext = 0`` (None where it never falls).
+
+    Parameters
+    ----------
+    n_r, n_s : int
+        Grid size along ``r_c`` and ``T_ext / T_max``.
+    r_m : float
+        The held edge.
     """
     grid = np.linspace(0.05, 0.95, n_r)
     s = np.linspace(0.0, 0.995, n_s)

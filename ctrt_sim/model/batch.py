@@ -104,6 +104,13 @@ def rim_radius_batch(r_h, R_h, *, material="neo-hookean", r_m: float = 1.2, rtol
     -------
     ndarray
         ``R(r_m)`` in coin radii, in the shape of ``r_h``.
+
+    Parameters
+    ----------
+    r_h, R_h : array_like
+        Material and deformed hole radii of the states (coin radii).
+    material, r_m, rtol
+        As for :func:`ctrt_sim.equilibrium`.
     """
     mat = get_material(material)
     r_h = np.asarray(r_h, dtype=float)

@@ -44,6 +44,18 @@ def slip_force(T_top, T_bottom, mu_k):
 
     This is the driving force of the rate-dependent slip law
     ``eta dr_c/dt = T_top - exp(pi mu_k) T_bottom``.
+
+    Parameters
+    ----------
+    T_top, T_bottom : float
+        Radial tension on top of and under the coin's edge (T0).
+    mu_k : float
+        Kinetic friction coefficient.
+
+    Returns
+    -------
+    float
+        The net pull over the edge (T0).
     """
     return T_top - math.exp(math.pi * mu_k) * T_bottom
 
@@ -53,13 +65,38 @@ def top_tension(mat, r_c):
 
     Hookean: ``(3/2)(1 - r_c)`` (Eq. 14); neo-Hookean: ``(1 - r_c^6)/4``.
     ``T_r = W_1(l1, l2) / (4 l2)`` with ``l1 = l2 = 1/r_c``.
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet's strain energy.
+    r_c : float or ndarray
+        Material radius on the coin's edge.
+
+    Returns
+    -------
+    float or ndarray
+        ``T_top`` in T0.
     """
     L = 1.0 / r_c
     return mat.T_radial(L, L)
 
 
 def T0_N_per_m(shear_modulus_MPa: float, thickness_mm: float) -> float:
-    """The tension unit ``T0 = 4 G h0`` in N/m, from G in MPa and h0 in mm."""
+    """The tension unit ``T0 = 4 G h0`` in N/m, from G in MPa and h0 in mm.
+
+    Parameters
+    ----------
+    shear_modulus_MPa : float
+        Small-strain shear modulus G (MPa).
+    thickness_mm : float
+        Unstretched sheet thickness h0 (mm).
+
+    Returns
+    -------
+    float
+        ``T0`` in N/m.
+    """
     return 4.0 * shear_modulus_MPa * 1e6 * thickness_mm * 1e-3
 
 
@@ -68,5 +105,21 @@ def edge_force_N(T_ext, T0_per_m, R_rim, coin_radius_mm):
 
     ``T_ext`` in T0, ``T0_per_m`` in N/m, ``R_rim = R(r_m)`` in coin radii (the
     deformed radius of the held edge), ``coin_radius_mm`` in mm.
+
+    Parameters
+    ----------
+    T_ext : float or ndarray
+        Edge tension (T0).
+    T0_per_m : float
+        The tension unit in N/m.
+    R_rim : float or ndarray
+        Deformed radius of the held edge (coin radii).
+    coin_radius_mm : float
+        The coin's radius (mm).
+
+    Returns
+    -------
+    float or ndarray
+        The pull in N.
     """
     return T_ext * T0_per_m * 2.0 * math.pi * R_rim * coin_radius_mm * 1e-3

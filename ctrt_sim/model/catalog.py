@@ -127,7 +127,25 @@ def parse_material(text: str) -> tuple[str, dict]:
 
 
 def check_parameters(name: str, params: dict) -> dict:
-    """The parameters of material ``name`` checked against the catalogue (floats)."""
+    """The parameters of material ``name`` checked against the catalogue (floats).
+
+    Parameters
+    ----------
+    name : str
+        A catalogue name (``gent``, ``mooney-rivlin``, ...).
+    params : dict
+        Parameter names and values.
+
+    Returns
+    -------
+    dict
+        The parameters as floats.
+
+    Raises
+    ------
+    InputError
+        A parameter the material does not take, or a value out of range.
+    """
     entry = CATALOG[name]
     known = {p.name: p for p in entry.parameters}
     for k in params:

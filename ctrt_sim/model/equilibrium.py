@@ -213,6 +213,13 @@ def release_state(
     ------
     CannotHoldError, NotRealizableError, InputError, SolverError
         As for :func:`release_tension`.
+
+    Parameters
+    ----------
+    r_c, mu_s : float
+        As for :func:`release_tension`.
+    material, r_m, rtol
+        As for :func:`equilibrium`.
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     mu_s = number("mu_s", mu_s, 0.0, None, lo_open=False)

@@ -20,7 +20,18 @@ from ._roots import brent
 
 
 def region2_coeffs(r_c: float, r_h: float) -> tuple[float, float]:
-    """``(A2, B2)`` of Eq. (8) in region 2 for given ``(r_c, r_h)``."""
+    """``(A2, B2)`` of Eq. (8) in region 2 for given ``(r_c, r_h)``.
+
+    Parameters
+    ----------
+    r_c, r_h : float
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    tuple of float
+        ``(A2, B2)``.
+    """
     x = math.log(r_h * r_h / (r_c * r_c))
     B2 = r_c * r_h * r_h * (1.0 - 0.75 * r_c * x) / (3.0 * r_c * r_c + r_h * r_h)
     A2 = 3.0 * B2 / (r_h * r_h) + 1.5 * math.log(r_h)
@@ -28,13 +39,35 @@ def region2_coeffs(r_c: float, r_h: float) -> tuple[float, float]:
 
 
 def hole_radius(r_c: float, r_h: float) -> float:
-    """Deformed hole radius ``R_h = R2(r_h)``."""
+    """Deformed hole radius ``R_h = R2(r_h)``.
+
+    Parameters
+    ----------
+    r_c, r_h : float
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    float
+        ``R_h`` in coin radii.
+    """
     A2, B2 = region2_coeffs(r_c, r_h)
     return A2 * r_h + B2 / r_h - 1.5 * r_h * math.log(r_h)
 
 
 def region3_coeffs(r_h: float, R_h: float) -> tuple[float, float]:
-    """``(A3, B3)`` in region 3 from ``R3(r_h) = R_h`` and ``T_r(r_h) = 0``."""
+    """``(A3, B3)`` in region 3 from ``R3(r_h) = R_h`` and ``T_r(r_h) = 0``.
+
+    Parameters
+    ----------
+    r_h, R_h : float or ndarray
+        Material and deformed radii of the hole.
+
+    Returns
+    -------
+    tuple
+        ``(A3, B3)``.
+    """
     A3 = (R_h + 3.0 * r_h) / (4.0 * r_h)
     return A3, 3.0 * r_h * r_h * (A3 - 1.0)
 
@@ -45,25 +78,73 @@ def T_top(r_c: float) -> float:
 
 
 def T_bottom(r_c: float, r_h: float) -> float:
-    """Radial tension under the coin edge, ``|T_r(r_c+)|`` (derived; see module doc)."""
+    """Radial tension under the coin edge, ``|T_r(r_c+)|`` (derived; see module doc).
+
+    Parameters
+    ----------
+    r_c, r_h : float
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    float
+        ``T_bottom`` in T0 (<= 0 where the fold is not tensile).
+    """
     x = math.log(r_h * r_h / (r_c * r_c))
     return 1.5 * (r_h * r_h - r_c * r_c - r_c * r_h * r_h * x) / (3.0 * r_c * r_c + r_h * r_h)
 
 
 def mu_c(r_c: float, r_h: float) -> float:
-    """Eq. (18): critical friction coefficient ``(1/pi) ln(T_top/T_bottom)``."""
+    """Eq. (18): critical friction coefficient ``(1/pi) ln(T_top/T_bottom)``.
+
+    Parameters
+    ----------
+    r_c, r_h : float
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    float
+        ``mu_c`` (``inf`` where nothing holds the fold).
+    """
     return capstan.mu_c(T_top(r_c), T_bottom(r_c, r_h))
 
 
 def T_ext(r_c: float, r_h: float, r_m: float = 1.2) -> float:
-    """Edge tension ``T_r(r_m)`` of the state with hole at ``r_h`` (Eq. 9 in region 3)."""
+    """Edge tension ``T_r(r_m)`` of the state with hole at ``r_h`` (Eq. 9 in region 3).
+
+    Parameters
+    ----------
+    r_c, r_h : float
+        Material radii of the coin's edge and of the hole.
+    r_m : float
+        Material radius of the held edge.
+
+    Returns
+    -------
+    float
+        ``T_ext`` in T0.
+    """
     A3, B3 = region3_coeffs(r_h, hole_radius(r_c, r_h))
     R_m = A3 * r_m + B3 / r_m
     return 0.5 * (r_m / R_m) * (3.0 * A3 - B3 / (r_m * r_m) - 3.0)
 
 
 def T_max(r_c: float, r_m: float = 1.2) -> float:
-    """Largest edge tension a fold can carry: ``T_ext`` as ``r_h -> r_c`` (``R_h -> 1``)."""
+    """Largest edge tension a fold can carry: ``T_ext`` as ``r_h -> r_c`` (``R_h -> 1``).
+
+    Parameters
+    ----------
+    r_c : float
+        Material radius of the coin's edge.
+    r_m : float
+        Material radius of the held edge.
+
+    Returns
+    -------
+    float
+        ``T_max`` in T0.
+    """
     A3 = (1.0 + 3.0 * r_c) / (4.0 * r_c)
     B3 = 3.0 * r_c * r_c * (A3 - 1.0)
     R_m = A3 * r_m + B3 / r_m
@@ -82,6 +163,16 @@ def min_fold_slope(r_c: float, r_h: float) -> float:
 
     ``-R2'(r) = -A2 + B2/r^2 + (3/2) ln r + 3/2`` has its one stationary point at
     ``r^2 = 4 B2 / 3``; the minimum is at an end or there.
+
+    Parameters
+    ----------
+    r_c, r_h : float
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    float
+        The smallest ``-R'`` in region 2 (> 0: realizable).
     """
     A2, B2 = region2_coeffs(r_c, r_h)
 
@@ -97,7 +188,20 @@ def min_fold_slope(r_c: float, r_h: float) -> float:
 
 
 def profile(r_c: float, r_h: float, r_m: float, n: int):
-    """``(r, l1, l2, region)`` on ``n`` points per region (Table 1)."""
+    """``(r, l1, l2, region)`` on ``n`` points per region (Table 1).
+
+    Parameters
+    ----------
+    r_c, r_h, r_m : float
+        Material radii of the coin's edge, the hole and the held edge.
+    n : int
+        Points per region.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``(r, l1, l2, region)``.
+    """
     import numpy as np
 
     A2, B2 = region2_coeffs(r_c, r_h)

@@ -129,6 +129,25 @@ def make_state(solver, mat, r_c, r_h, R_h, T_ext, T_top, T_bottom, r_m, rtol, re
     ``reason`` (a model-specific flaw found by the solver) wins; otherwise a
     non-tensile bottom, a top beyond the material's limit or a compressive rim
     (``T_ext < 0``) make the state invalid.
+
+    Parameters
+    ----------
+    solver : object
+        The solver that made the state (kept for its profile).
+    mat : Material
+        The sheet's material.
+    r_c, r_h, R_h : float
+        Material radii of the coin's edge and of the hole, and the hole's deformed radius.
+    T_ext, T_top, T_bottom : float
+        Edge tension and the tensions on top of and under the coin's edge (T0).
+    r_m, rtol : float
+        The held edge and the tolerance solved to.
+    reason : str, optional
+        A flaw found by the solver.
+
+    Returns
+    -------
+    Equilibrium
     """
     if reason is None:
         if not (math.isfinite(T_top) and T_top > 0):

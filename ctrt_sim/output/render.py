@@ -86,7 +86,19 @@ def _state(res, i):
 
 
 def make_plan(res, fps: int) -> Plan:
-    """The frames of ``res`` and the drawing of each state they show (profiles only)."""
+    """The frames of ``res`` and the drawing of each state they show (profiles only).
+
+    Parameters
+    ----------
+    res : Result
+        A finished run.
+    fps : int
+        Frames per second of the clock.
+
+    Returns
+    -------
+    Plan
+    """
     from ._render_scene import MARK_STEP, drawn
 
     sc, rows = res.scene, res.rows
@@ -126,7 +138,19 @@ def make_plan(res, fps: int) -> Plan:
 
 
 def caption_text(res, plan: Plan) -> str:
-    """The caption of every frame: what is drawn to scale and what is a drawing choice."""
+    """The caption of every frame: what is drawn to scale and what is a drawing choice.
+
+    Parameters
+    ----------
+    res : Result
+        A finished run.
+    plan : Plan
+        From :func:`make_plan`.
+
+    Returns
+    -------
+    str
+    """
     from ._render_text import caption
 
     return caption(plan.world, res.scene.units, res.scene.r_c)

@@ -191,7 +191,19 @@ def _slip_panel(ac, d):
 
 
 def build_timeline(d, note: str | None = None):
-    """The timeline figure of :func:`timeline_data`; ``note`` is the caption."""
+    """The timeline figure of :func:`timeline_data`; ``note`` is the caption.
+
+    Parameters
+    ----------
+    d : dict
+        From :func:`timeline_data`.
+    note : str, optional
+        The caption (default: the scene file and what the numbers mark).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from pathlib import Path
 
     fig = figure(size=(12, 7.6))[0]

@@ -18,6 +18,17 @@ def atomic_write(path, write) -> Path:
 
     The temporary file keeps the real extension (writers pick the format by it).
     On any failure the temporary file is removed and the error re-raised.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write.
+    write : callable
+        ``write(tmp_path)`` writes the content.
+
+    Returns
+    -------
+    Path
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -34,12 +45,38 @@ def atomic_write(path, write) -> Path:
 
 
 def write_text(path, text: str) -> Path:
-    """Write ``text`` atomically."""
+    """Write ``text`` atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    text : str
+        Its content.
+
+    Returns
+    -------
+    Path
+    """
     return atomic_write(path, lambda p: p.write_text(text))
 
 
 def save_figure(fig, path, dpi: int = 120) -> Path:
-    """Save a matplotlib figure atomically (the format from the extension)."""
+    """Save a matplotlib figure atomically (the format from the extension).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or Path
+        The file (``.png`` ...).
+    dpi : int
+        Resolution.
+
+    Returns
+    -------
+    Path
+    """
     return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
 
 
@@ -49,7 +86,19 @@ def summary_json(res) -> str:
 
 
 def write_run(res, out) -> list[Path]:
-    """Write everything a run produces into ``out``; returns the paths written."""
+    """Write everything a run produces into ``out``; returns the paths written.
+
+    Parameters
+    ----------
+    res : Result
+        A finished run.
+    out : str or Path
+        The output folder.
+
+    Returns
+    -------
+    list of Path
+    """
     out = Path(out)
     sc = res.scene
     csv_name = sc.output.csv if sc.output else "timeseries.csv"

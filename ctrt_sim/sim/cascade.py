@@ -55,7 +55,22 @@ class Resolution:
 
 def ejection_r_c(T: float, r_c0: float, T_max_of) -> float:
     """Smallest ``r_c >= r_c0`` with ``T_max(r_c) = T`` (``T_max`` falls with ``r_c``):
-    where the fold vanishes at edge tension ``T``; ``r_c0`` itself if ``T >= T_max(r_c0)``."""
+    where the fold vanishes at edge tension ``T``; ``r_c0`` itself if ``T >= T_max(r_c0)``.
+
+    Parameters
+    ----------
+    T : float
+        The frozen edge tension (T0).
+    r_c0 : float
+        Where the slip starts.
+    T_max_of : callable
+        ``T_max(r_c)``.
+
+    Returns
+    -------
+    float
+        ``r_c`` where the fold vanishes (at most :data:`R_C_MAX`).
+    """
     if T_max_of(r_c0) <= T:
         return r_c0
     if T_max_of(R_C_MAX) > T:
@@ -66,7 +81,24 @@ def ejection_r_c(T: float, r_c0: float, T_max_of) -> float:
 def scan(mu_of, r0: float, r_end: float, n: int = N_SCAN, many=None):
     """``[(r_c, mu_c)]`` at ``n`` points from ``r0`` towards ``r_end`` (excluded), dense
     at both ends (where a slip starts and where the fold vanishes). ``many(xs)``, when
-    given, evaluates all points at once (the batch solver)."""
+    given, evaluates all points at once (the batch solver).
+
+    Parameters
+    ----------
+    mu_of : callable
+        ``mu_c(r_c)`` at the frozen tension.
+    r0, r_end : float
+        The range of ``r_c``.
+    n : int
+        Number of samples.
+    many : callable, optional
+        ``many(xs) -> [mu_c]``.
+
+    Returns
+    -------
+    list of tuple
+        ``(r_c, mu_c)`` in order.
+    """
     xs = [r0 + (r_end - r0) * 0.5 * (1.0 - math.cos(math.pi * k / n)) for k in range(n)]
     mus = many(xs) if many is not None else [mu_of(x) for x in xs]
     return list(zip(xs, mus, strict=True))
@@ -74,7 +106,24 @@ def scan(mu_of, r0: float, r_end: float, n: int = N_SCAN, many=None):
 
 def minimum(f, a: float, b: float, xtol: float = MIN_XTOL, maxiter: int = 100):
     """A minimum of ``f`` on ``[a, b]`` by Brent's method (golden section steps with
-    parabolic interpolation, Brent 1973 ``localmin``): ``(x, f(x))``."""
+    parabolic interpolation, Brent 1973 ``localmin``): ``(x, f(x))``.
+
+    Parameters
+    ----------
+    f : callable
+        The function (of one float).
+    a, b : float
+        The bracket.
+    xtol : float
+        Relative resolution in ``x``.
+    maxiter : int
+        At most this many evaluations.
+
+    Returns
+    -------
+    tuple of float
+        ``(x, f(x))``.
+    """
     x = w = v = a + C_GOLD * (b - a)
     fx = fw = fv = f(x)
     d = e = 0.0
@@ -117,6 +166,18 @@ def local_minima(pts, mu_of) -> list[tuple[int, float, float]]:
 
     A minimum at the first sample means ``mu_c`` rises from the start; it is kept
     as is (the start is where the slip begins).
+
+    Parameters
+    ----------
+    pts : list of tuple
+        ``(r_c, mu_c)`` from :func:`scan`.
+    mu_of : callable
+        ``mu_c(r_c)``, for the refinement.
+
+    Returns
+    -------
+    list of tuple
+        ``(sample index, r_min, mu_min)`` in order.
     """
     out = []
     for i in range(len(pts)):
@@ -202,14 +263,45 @@ def resolve_forward(
 
 
 def falling_at_start(r0: float, mu_of, r_end: float, n: int = N_SCAN) -> bool:
-    """Whether ``mu_c`` falls as ``r_c`` leaves ``r0`` (the first step of the scan)."""
+    """Whether ``mu_c`` falls as ``r_c`` leaves ``r0`` (the first step of the scan).
+
+    Parameters
+    ----------
+    r0, r_end : float
+        The start of the slip and the fold's end.
+    mu_of : callable
+        ``mu_c(r_c)`` at the frozen tension.
+    n : int
+        The scan's number of samples (sets the first step).
+
+    Returns
+    -------
+    bool
+    """
     s = 0.5 * (1.0 - math.cos(math.pi / n))
     return mu_of(r0 + (r_end - r0) * s) < mu_of(r0)
 
 
 def resolve_backward(r0: float, mu_of, mu_k: float, n: int = N_SCAN) -> float:
     """Where a back-slip (``T_bottom > T_top exp(pi mu_s)``, ``r_c`` shrinking) stops:
-    the first ``r_c < r0`` with ``mu_c >= -mu_k`` (or ``R_C_MIN``)."""
+    the first ``r_c < r0`` with ``mu_c >= -mu_k`` (or ``R_C_MIN``).
+
+    Parameters
+    ----------
+    r0 : float
+        Where the back-slip starts.
+    mu_of : callable
+        ``mu_c(r_c)`` at the frozen tension.
+    mu_k : float
+        Kinetic friction.
+    n : int
+        Samples of the scan towards :data:`R_C_MIN`.
+
+    Returns
+    -------
+    float
+        ``r_c`` where it stops.
+    """
     prev = r0
     for k in range(1, n + 1):
         x = r0 + (R_C_MIN - r0) * (1.0 - (1.0 - k / n) ** 2)
@@ -221,5 +313,17 @@ def resolve_backward(r0: float, mu_of, mu_k: float, n: int = N_SCAN) -> float:
 
 def draw_points(r0: float, r_end: float, n: int) -> list[float]:
     """``n`` sub-states from ``r0`` towards ``r_end`` for drawing a slip, packed towards
-    the end where the pocket changes fastest (they do not decide anything)."""
+    the end where the pocket changes fastest (they do not decide anything).
+
+    Parameters
+    ----------
+    r0, r_end : float
+        The slip's start and end.
+    n : int
+        Number of sub-states.
+
+    Returns
+    -------
+    list of float
+    """
     return [r0 + (r_end - r0) * (1.0 - (1.0 - j / n) ** 2) for j in range(n)]

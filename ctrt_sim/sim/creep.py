@@ -19,7 +19,21 @@ T_TOL = 1e-12  # tension resolution of the runaway (T0)
 
 def least_mu(mu_of_r, r0: float, r_end: float, many=None) -> tuple[float, float]:
     """The least ``mu_c`` on ``[r0, r_end)`` and where: ``(r_min, mu_min)`` (scan and refine;
-    ``many`` evaluates the scan at once)."""
+    ``many`` evaluates the scan at once).
+
+    Parameters
+    ----------
+    mu_of_r : callable
+        ``mu_c(r_c)`` at one tension.
+    r0, r_end : float
+        The range of ``r_c``.
+    many : callable, optional
+        ``many(xs) -> [mu_c]`` for the scan.
+
+    Returns
+    -------
+    tuple of float
+    """
     pts = cascade.scan(mu_of_r, r0, r_end, many=many)
     mins = cascade.local_minima(pts, mu_of_r)
     return min(((x, m) for _, x, m in mins), key=lambda p: p[1], default=pts[0])
@@ -32,6 +46,22 @@ def creep_r_c(mu_of_r, lo: float, hi: float, mu_s: float, guess: float | None = 
     When even the least ``mu_c`` is not below ``mu_s`` (the instant the creep runs away)
     the creep state is ``hi`` itself. ``guess`` (extrapolated from the previous states)
     starts a secant iteration.
+
+    Parameters
+    ----------
+    mu_of_r : callable
+        ``mu_c(r_c)`` at the present tension.
+    lo, hi : float
+        The bracket on the falling branch.
+    mu_s : float
+        Static friction.
+    guess : float, optional
+        A first guess.
+
+    Returns
+    -------
+    float
+        The creep ``r_c``.
     """
     f_lo = mu_of_r(lo) - mu_s
     if f_lo <= 0.0:
@@ -54,6 +84,17 @@ def runaway_tension(g, T0: float, T1: float) -> float | None:
 
     The returned tension has ``g >= 0`` (just past the runaway), so that the slip
     that follows cannot stop at the minimum itself.
+
+    Parameters
+    ----------
+    g : callable
+        ``g(T)``, the least ``mu_c`` minus ``mu_k``.
+    T0, T1 : float
+        The tensions of the rising push stretch.
+
+    Returns
+    -------
+    float or None
     """
     g1 = g(T1)
     if g1 < 0.0:

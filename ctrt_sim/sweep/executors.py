@@ -32,6 +32,17 @@ def run_local(tasks, workers, run, record):
     At most ``workers`` points are in flight, so when a worker process dies (the pool
     breaks) the suspects are known: they are re-run one at a time in a fresh pool, and a
     point that kills its worker alone is recorded as ``crashed``.
+
+    Parameters
+    ----------
+    tasks : list of tuple
+        ``(key, scene dict, source)``.
+    workers : int
+        Processes.
+    run : callable
+        ``run(scene dict, source) -> row``.
+    record : callable
+        ``record(key, row)`` for each finished point.
     """
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -118,7 +129,24 @@ def _probe():
 
 
 def check_workers(client, address) -> list[str]:
-    """Wait for a worker and check each imports ctrt_sim; returns warnings (version skew)."""
+    """Wait for a worker and check each imports ctrt_sim; returns warnings (version skew).
+
+    Parameters
+    ----------
+    client : distributed.Client
+        The cluster.
+    address : str
+        Its address (for messages).
+
+    Returns
+    -------
+    list of str
+
+    Raises
+    ------
+    CtrtError
+        No workers, or a worker without ctrt_sim.
+    """
     try:
         client.wait_for_workers(1, timeout=60)
     except Exception:
@@ -140,7 +168,19 @@ def check_workers(client, address) -> list[str]:
 
 
 def run_dask(tasks, client, limit, run, record):
-    """Run ``tasks`` on a Dask cluster, keeping about two points per worker thread queued."""
+    """Run ``tasks`` on a Dask cluster, keeping about two points per worker thread queued.
+
+    Parameters
+    ----------
+    tasks : list of tuple
+        ``(key, scene dict, source)``.
+    client : distributed.Client
+        The cluster.
+    limit : int or None
+        The most points in flight.
+    run, record : callable
+        As for :func:`run_local`.
+    """
     from distributed import as_completed
 
     pending = deque(tasks)

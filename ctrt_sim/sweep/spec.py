@@ -427,7 +427,21 @@ def _set(d: dict, key: str, v) -> None:
 
 
 def point_scene(base: dict, keys, values, units: dict | None = None) -> dict:
-    """The base scene with the values of one point substituted (see module doc)."""
+    """The base scene with the values of one point substituted (see module doc).
+
+    Parameters
+    ----------
+    base : dict
+        The base scene.
+    keys, values : sequence
+        The grid keys and this point's values.
+    units : dict, optional
+        The sweep's ``[units]`` (replaces the base's).
+
+    Returns
+    -------
+    dict
+    """
     d = copy.deepcopy(_without_output(base))
     if units is not None:
         d["units"] = dict(units)
