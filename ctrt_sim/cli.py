@@ -192,10 +192,12 @@ def _cmd_sweep(args) -> int:
             + ", ".join(f"{n} {s}" for s, n in sorted(st.items()))
         )
     if res.map_seconds:
+        workers = getattr(res, "map_workers", 1) or 1
         print(
-            "map: "
+            f"map: {len(sweep.map.r_c)} x {len(sweep.map.mu_s)} points per material in "
+            f"{res.map_wall_s:.2f} s on {workers} worker{'s' if workers > 1 else ''} ("
             + ", ".join(f"{m} {s:.2f} s" for m, s in res.map_seconds.items())
-            + f" ({len(sweep.map.r_c)} x {len(sweep.map.mu_s)} points each)"
+            + " of solver time)"
         )
     for p in res.written:
         print(f"wrote {p}")

@@ -1,8 +1,9 @@
-"""What accuracy costs in time: the work-precision study behind ``ctrt-sim bench``.
+"""What accuracy costs in time, and the speed goals: the studies behind ``ctrt-sim bench``.
 
-:func:`run` runs every study of :mod:`.studies` and the sweep scaling of
-:mod:`.scaling`, and writes each as a CSV table (headed by the machine, the
-library versions and the repeat count) and, where it helps, a log-log plot.
+:func:`run` runs the goals of :mod:`.goals` (each a ratio measured side by side),
+every study of :mod:`.studies` and the sweep scaling of :mod:`.scaling`, and writes
+each as a CSV table (headed by the machine, the library versions, the load and the
+repeat count), the goals also as a Markdown table, and, where it helps, a log-log plot.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import time
 from pathlib import Path
 
 from ..output.writers import write_text
+from . import goals
 from .plots import plot_stepping, plot_work_precision
 from .scaling import scaling_benchmark
 from .studies import (
@@ -22,6 +24,8 @@ from .studies import (
     study_scenes,
     study_stepping,
 )
+
+STUDIES = 6
 
 
 def write_table(path: Path, rows: list[dict], info: dict) -> Path:
@@ -35,6 +39,51 @@ def write_table(path: Path, rows: list[dict], info: dict) -> Path:
     return write_text(path, buf.getvalue())
 
 
+def _num(v, unit):
+    if unit == "s":
+        return f"{v * 1e3:.3g} ms" if v < 1 else f"{v:.3g} s"
+    return f"{v:.3g}" + (" x" if unit == "x" else "")
+
+
+def goals_markdown(rows: list[dict], info: dict) -> str:
+    """The goal table as Markdown (for the README's Speed section)."""
+    head = ", ".join(f"{k} {v}" for k, v in info.items())
+    out = [
+        f"Measured {head}. Value: median over repeats; spread: smallest to largest repeat.",
+        "",
+        "| goal | measure | value | spread | target | met | note |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        u = r["unit"]
+        tgt = r["target"]
+        if tgt != "":
+            tgt = ("<= " if r["better"] == "low" else ">= ") + _num(float(tgt), u)
+        out.append(
+            f"| {r['goal']} | {r['measure']} | {_num(r['value'], u)} | "
+            f"{_num(r['lo'], u)} - {_num(r['hi'], u)} | {tgt} | {r['met']} | {r['note']} |"
+        )
+    return "\n".join(out) + "\n"
+
+
+def run_goals(quick: bool, repeats: int, log=None) -> list[dict]:
+    """Every speed goal of :mod:`.goals`, side by side in this run."""
+    log = log or (lambda s: None)
+    heavy = 1 if quick else 2  # runs of seconds each: the GIF, the long push
+    rows = []
+    for what, fn in (
+        ("solve as a process", lambda: goals.goal_solve(repeats)),
+        ("one equilibrium", lambda: goals.goal_equilibrium(repeats, quick)),
+        ("warm starts", lambda: goals.goal_warm(max(2, repeats // 3))),
+        ("100 x output steps", lambda: goals.goal_steps(heavy, quick)),
+        ("run with GIF", lambda: goals.goal_animation(heavy, quick)),
+        ("the map", lambda: goals.goal_map(quick)),
+    ):
+        log(f"  goal: {what}")
+        rows += fn()
+    return rows
+
+
 def run(out, quick: bool = False, log=None) -> list[Path]:
     """Run every study into the folder ``out``; returns the files written.
 
@@ -43,7 +92,7 @@ def run(out, quick: bool = False, log=None) -> list[Path]:
     out : str or Path
         Output folder.
     quick : bool
-        Fewer tolerances, states and repeats (under a minute).
+        Fewer tolerances, states and repeats, smaller goals (about a minute).
     log : callable, optional
         ``log(text)`` is told what runs (the CLI prints it).
     """
@@ -55,9 +104,13 @@ def run(out, quick: bool = False, log=None) -> list[Path]:
     written = []
 
     def step(k, what):
-        log(f"study {k}/5: {what} ... ({time.perf_counter() - t0:.0f} s so far)")
+        log(f"study {k}/{STUDIES}: {what} ... ({time.perf_counter() - t0:.0f} s so far)")
 
-    step(1, "single equilibrium, all methods")
+    step(1, "the speed goals, side by side")
+    gl = run_goals(quick, repeats, log)
+    written.append(write_table(out / "goals.csv", gl, info))
+    written.append(write_text(out / "goals.md", goals_markdown(gl, info)))
+    step(2, "single equilibrium, all methods")
     eq = study_equilibrium(quick, repeats)
     written.append(write_table(out / "equilibrium.csv", eq, info))
     written.append(
@@ -65,7 +118,7 @@ def run(out, quick: bool = False, log=None) -> list[Path]:
             out / "equilibrium.png", eq, "neo-Hookean equilibrium: work vs precision", info
         )
     )
-    step(2, "integrators")
+    step(3, "integrators")
     it = study_integrators(quick, repeats)
     written.append(write_table(out / "integrators.csv", it, info))
     written.append(
@@ -77,13 +130,13 @@ def run(out, quick: bool = False, log=None) -> list[Path]:
             xlabel="achieved relative error of the end state (l1, ln(r_h/r), W_1)",
         )
     )
-    step(3, "time stepping")
+    step(4, "time stepping")
     st = study_stepping(quick)
     written.append(write_table(out / "stepping.csv", st, info))
     written.append(plot_stepping(out / "stepping.png", st))
-    step(4, "scenes per material")
+    step(5, "scenes per material")
     written.append(write_table(out / "scenes.csv", study_scenes(3 if quick else 5), info))
-    step(5, "sweep scaling, 1 and 2 workers")
+    step(6, "sweep scaling, 1 and 2 workers")
     sb = scaling_benchmark(workers=(1, 2), n_points=8 if quick else 12)
     rows = [dict(study="sweep scaling", n_points=sb["n_points"], **r) for r in sb["runs"]]
     written.append(write_table(out / "sweep_scaling.csv", rows, info))

@@ -1,4 +1,9 @@
-"""Plots of the benchmark tables (matplotlib is imported only here)."""
+"""Plots of the benchmark tables (matplotlib is imported only here).
+
+Every plot keeps its legend out of the data (one legend for the figure, under the
+panels) and leaves room inside each panel for the tolerance labels, so no label
+covers a curve and no tick label is clipped.
+"""
 
 from __future__ import annotations
 
@@ -7,12 +12,44 @@ from pathlib import Path
 
 from ..output.writers import save_figure
 
+LEGEND_FONT = 8
+LABEL_FONT = 6
+MARGINS = (0.12, 0.1)  # room inside a log-log panel (fraction of the data span)
 
-def _save(fig, path: Path) -> None:
-    """Lay out, write atomically, and free the figure."""
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig.tight_layout()
+    return plt
+
+
+def _legend_below_and_save(fig, axes, path: Path, ncol: int = 3, top: float = 0.93) -> None:
+    """One legend for all panels under them, the panels laid out above it (and below
+    ``top``, the suptitle's room), written atomically; the figure is freed."""
+    plt = _pyplot()
+    handles, labels = {}, []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in handles:
+                handles[lab] = h
+                labels.append(lab)
+    if labels:
+        leg = fig.legend(
+            [handles[lab] for lab in labels],
+            labels,
+            loc="lower center",
+            ncol=min(ncol, len(labels)),
+            fontsize=LEGEND_FONT,
+            frameon=False,
+        )
+        fig.canvas.draw()
+        height = leg.get_window_extent().height / fig.bbox.height
+        fig.tight_layout(rect=(0.0, height + 0.01, 1.0, top))
+    else:
+        fig.tight_layout(rect=(0.0, 0.0, 1.0, top))
     save_figure(fig, path, dpi=100)
     plt.close(fig)
 
@@ -28,65 +65,60 @@ def plot_work_precision(
 
     Returns the path written.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     states = list(dict.fromkeys(r["state"] for r in rows))
-    fig, axs = plt.subplots(1, len(states), figsize=(6.5 * len(states), 5.5), squeeze=False)
+    fig, axs = plt.subplots(1, len(states), figsize=(6.5 * len(states), 6.0), squeeze=False)
     for ax, stt in zip(axs[0], states, strict=True):
-        sub = [r for r in rows if r["state"] == stt]
-        for m in dict.fromkeys(r["method"] for r in sub):
-            pts = [r for r in sub if r["method"] == m and math.isfinite(r["time_s"])]
-            if m.startswith("Hookean"):
-                if pts:
-                    ax.axhline(
-                        pts[0]["time_s"],
-                        color="k",
-                        ls=":",
-                        lw=1,
-                        label=f"{m}: {pts[0]['time_s'] * 1e6:.0f} us",
-                    )
-                continue
-            pts = [r for r in pts if math.isfinite(r["error"])]
-            if not pts:
-                continue
-            err = [max(r["error"], 1e-16) for r in pts]
-            (ln,) = ax.loglog(err, [r["time_s"] for r in pts], "o-", ms=4, label=m)
-            for r, e in zip(pts, err, strict=True):
-                ax.annotate(
-                    f"{r['tol']:.0e}",
-                    (e, r["time_s"]),
-                    fontsize=6,
-                    color=ln.get_color(),
-                    xytext=(3, 3),
-                    textcoords="offset points",
-                )
-        ax.set(
-            xlabel=xlabel,
-            ylabel="median wall time per solve (s)",
-            title=stt,
-        )
+        _panel(ax, [r for r in rows if r["state"] == stt])
+        ax.set(xlabel=xlabel, ylabel="median wall time per solve (s)", title=stt)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.margins(*MARGINS)
     fig.suptitle(
         f"{title}  (labels: requested tolerance; {info['cpus']} cpus, "
         f"python {info['python']}, {info['repeats']} repeats)",
         fontsize=10,
     )
-    _save(fig, path)
+    _legend_below_and_save(fig, axs[0], path)
     return path
+
+
+def _panel(ax, sub):
+    """The curves of one state: time against error per method, the floor as a line."""
+    for m in dict.fromkeys(r["method"] for r in sub):
+        pts = [r for r in sub if r["method"] == m and math.isfinite(r["time_s"])]
+        if m.startswith("Hookean"):
+            if pts:  # one legend entry for every panel; the panel's value on the line
+                t = pts[0]["time_s"]
+                ax.axhline(t, color="k", ls=":", lw=1, label=m)
+                ax.annotate(
+                    f"{t * 1e6:.0f} us",
+                    (0.01, t),
+                    xycoords=("axes fraction", "data"),
+                    xytext=(0, 3),
+                    textcoords="offset points",
+                    fontsize=LABEL_FONT + 1,
+                )
+            continue
+        pts = [r for r in pts if math.isfinite(r["error"])]
+        if not pts:
+            continue
+        err = [max(r["error"], 1e-16) for r in pts]
+        (ln,) = ax.loglog(err, [r["time_s"] for r in pts], "o-", ms=4, label=m)
+        for r, e in zip(pts, err, strict=True):
+            ax.annotate(
+                f"{r['tol']:.0e}",
+                (e, r["time_s"]),
+                fontsize=LABEL_FONT,
+                color=ln.get_color(),
+                xytext=(3, 3),
+                textcoords="offset points",
+            )
 
 
 def plot_stepping(path: Path, rows: list[dict]) -> Path:
     """Event-time errors against ``push.dt`` and ``solver.rtol``; returns the path."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.8))
+    plt = _pyplot()
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 5.2))
     styles = {
         ("quasi-static", "release_err_s"): ("o", "-", 9, "none"),
         ("quasi-static", "ejection_err_s"): ("s", "--", 6, "none"),
@@ -122,11 +154,11 @@ def plot_stepping(path: Path, rows: list[dict]) -> Path:
     )
     for ax in (a, b):
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.margins(*MARGINS)
     fig.suptitle(
         "classic push (r_c = 0.4, mu_s 0.6 / mu_k 0.45); reference: rtol = 1e-11. "
         "Quasi-static: ejection at the release instant, so both errors coincide",
         fontsize=9,
     )
-    _save(fig, path)
+    _legend_below_and_save(fig, (a, b), path, ncol=2)
     return path

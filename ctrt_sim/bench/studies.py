@@ -1,7 +1,7 @@
 """The studies of ``ctrt-sim bench``: what accuracy costs in time, measured side by side.
 
 1. ``equilibrium``: one neo-Hookean equilibrium at several states (one near
-   ``T_max``): ctrt-sim's phase-plane shooting (cold and warm-started), its
+   ``T_max``): ctrt-sim's phase-plane shooting (nothing cached; and from a guess), its
    batch form, the peers a user would write instead (the paper's nested
    shooting over ``solve_ivp`` RK45/DOP853/LSODA and over CVODE Adams/BDF, a
    ``solve_bvp`` formulation; :mod:`ctrt_sim.bench.peers`) and the Hookean
@@ -30,7 +30,7 @@ import time
 
 from .._resources import scenario_path
 from ..errors import CtrtError
-from ..model import _dop853
+from ..model import _dop853, _general
 from ..model import shooting as sh
 from ..model.batch import equilibrium_batch
 from ..model.equilibrium import T_max, equilibrium
@@ -45,13 +45,24 @@ RTOLS_FULL = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
 RTOLS_QUICK = [1e-4, 1e-6, 1e-8, 1e-10]
 
 
-def _median_time(fn, repeats):
-    fn()  # warm-up
+BLOCK_S = 0.01  # a timed block lasts about this long (short calls are repeated within it)
+PEER_REPEATS = 5  # the peers (0.01-1 s a solve) are timed over repeats / PEER_REPEATS blocks
+
+
+def _median_time(fn, repeats, first=None):
+    """Median seconds per call over ``repeats`` blocks, after a warm-up call (unless the
+    caller has just made one and says how long it took: ``first``, s)."""
+    if first is None:
+        t = time.perf_counter()
+        fn()  # warm-up
+        first = time.perf_counter() - t
+    inner = max(1, int(BLOCK_S / max(first, 1e-7)))
     ts = []
     for _ in range(repeats):
         t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
+        for _ in range(inner):
+            fn()
+        ts.append((time.perf_counter() - t) / inner)
     return statistics.median(ts)
 
 
@@ -72,14 +83,28 @@ def machine_info(repeats: int) -> dict:
         sund = "?"
     return {
         "machine": platform.machine(),
-        "processor": platform.processor() or "?",
+        "processor": _cpu_model(),
         "cpus": os.cpu_count(),
+        "load_avg_1min": f"{os.getloadavg()[0]:.2f}" if hasattr(os, "getloadavg") else "?",
         "python": sys.version.split()[0],
         "numpy": numpy.__version__,
         "scipy": scipy.__version__,
         "scikit-sundae": sund,
         "repeats": repeats,
+        "date": time.strftime("%Y-%m-%d %H:%M"),
     }
+
+
+def _cpu_model() -> str:
+    """The processor's name (Linux: /proc/cpuinfo), else what platform says."""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip().replace(",", " ")
+    except OSError:
+        pass
+    return platform.processor() or "?"
 
 
 def _states():
@@ -104,13 +129,13 @@ def _methods(r_c, T, q_ref, quick, nb=1000):
         o = equilibrium_batch(np.full(nb, r_c), np.full(nb, T), rtol=rt)
         return {k: float(o[k][0]) for k in ("r_h", "R_h", "mu_c")}
 
+    def cold(rt, **kw):  # a single call: nothing cached from the previous repeat
+        _general.clear_caches()
+        return _keys(equilibrium(r_c, T, rtol=rt, **kw))
+
     out = [
-        ("ctrt-sim shooting", lambda rt: _keys(equilibrium(r_c, T, rtol=rt)), 1),
-        (
-            "ctrt-sim warm-started",
-            lambda rt: _keys(equilibrium(r_c, T, rtol=rt, q_guess=q_ref * (1 + 1e-4))),
-            1,
-        ),
+        ("ctrt-sim shooting", cold, 1),
+        ("ctrt-sim, guess 1e-4 off", lambda rt: cold(rt, q_guess=q_ref * (1 + 1e-4)), 1),
         (f"ctrt-sim batch (per state, {nb} at once)", batch, nb),
         (
             "paper: solve_ivp DOP853",
@@ -160,9 +185,11 @@ def study_equilibrium(quick: bool, repeats: int) -> list[dict]:
                 if quick and name.startswith("paper") and rt < 1e-9:
                     continue
                 try:
+                    t0 = time.perf_counter()
                     got = fn(rt)
-                    reps = max(1, repeats // 3) if peer else repeats
-                    t = _median_time(lambda fn=fn, rt=rt: fn(rt), reps) / per
+                    first = time.perf_counter() - t0
+                    reps = max(1, repeats // PEER_REPEATS) if peer else repeats
+                    t = _median_time(lambda fn=fn, rt=rt: fn(rt), reps, first) / per
                 except CtrtError as ex:
                     rows.append(_row(label, name, rt, math.nan, math.nan, str(ex)[:80]))
                     continue

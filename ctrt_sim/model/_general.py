@@ -3,13 +3,20 @@
 Each region is one trajectory from the hole (see :mod:`ctrt_sim.model.shooting`),
 so a state is fixed by the hole's hoop stretch ``q = R_h / r_h`` in
 ``[1, 1/r_c]`` (``q = 1``: rest, ``T_ext = 0``; ``q = 1/r_c``: ``T_max``, the fold
-vanishes). ``(r_c, T_ext)`` is a one-dimensional root in ``q``; the release state
-``mu_c = mu_s`` needs region 2 alone. Arrays of states go to
-:mod:`ctrt_sim.model._general_batch`.
+vanishes). ``(r_c, T_ext)`` is a one-dimensional root in ``q``
+(:mod:`ctrt_sim.model._qroot`);
+the release state ``mu_c = mu_s`` needs region 2 alone. Every root finder keeps
+what it integrated at its last iterate, so the returned state costs no extra
+integration. ``T_max(r_c)`` is cached per material, ``r_c``, ``r_m`` and tolerance,
+and a solve given ``q_guess`` (a step along a path) starts from what the previous
+solves on the same curve left (:class:`~ctrt_sim.model._qroot.Curve`): one
+integration of each region per step is typical.
+Arrays of states go to :mod:`ctrt_sim.model._general_batch`.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 from ..errors import (
@@ -21,20 +28,66 @@ from ..errors import (
 )
 from . import _general_batch as gb
 from . import shooting as sh
-from ._roots import brent, secant
+from ._qroot import Curve, QRoot
+from ._roots import brent
 from .capstan import mu_c as capstan_mu_c
 from .capstan import top_tension
 from .materials import radial_tension
 from .state import make_state
 
 INT_RTOL_FACTOR = 0.3  # integrate a little tighter than asked, so the result meets rtol
-T_MAX_COARSE = 1e-6  # T_max to this tolerance is enough unless T_ext is close to it
-COARSE_RTOL = 1e-5  # the coarse stage of the q root
+T_MAX_COARSE = 1e-4  # T_max to this tolerance is enough unless T_ext is close to it
+NEAR_T_MAX = 1e-3  # ... closer than this fraction of T_max: T_max at full accuracy
+TMAX_CACHE = 4096  # T_max values kept (per material, r_c, r_m, tolerance)
+# Near T_max, mu_c ~ -ln(1/r_c - q)/pi amplifies an error in q by about
+# T_max / (T_max - T_ext): the integrations are that much tighter there.
+TIGHTEN_GAIN, TIGHTEN_FLOOR = 3.0, 1e-4
 
 
 def int_rtol(rtol):
     """Integrator tolerance that keeps the achieved error within ``rtol``."""
     return INT_RTOL_FACTOR * rtol
+
+
+class _MatKey:
+    """A material as a cache key: equal for the same model class with the same parameters."""
+
+    __slots__ = ("mat", "_k")
+
+    def __init__(self, mat):
+        self.mat = mat
+        try:
+            self._k = (type(mat), tuple(sorted(vars(mat).items())))
+            hash(self._k)
+        except TypeError:  # unhashable parameters: only this very object
+            self._k = (type(mat), mat)
+
+    def __hash__(self):
+        return hash(self._k)
+
+    def __eq__(self, other):
+        return isinstance(other, _MatKey) and self._k == other._k
+
+
+@functools.lru_cache(maxsize=TMAX_CACHE)
+def _tmax_cached(key: _MatKey, r_c: float, r_m: float, irt: float) -> float:
+    """``T_max``: region 3 from the vanishing fold (``q = 1/r_c`` at ``r_h = r_c``)."""
+    L = 1.0 / r_c
+    a_m, b_m, _ = sh.region3(key.mat, L, math.log(r_m / r_c), irt)
+    return key.mat.T_radial(a_m, b_m)
+
+
+# What the solves on each curve T_ext(q) (material, r_c, r_m, rtol) leave for the next:
+# a warm start (``q_guess`` given: the caller steps along a path) begins from it.
+_CURVES: dict = {}
+CURVES_KEPT = 256
+
+
+def clear_caches() -> None:
+    """Forget the cached ``T_max`` values and what earlier solves left on each curve (so
+    that the next solve costs what a single call costs; for benchmarks)."""
+    _tmax_cached.cache_clear()
+    _CURVES.clear()
 
 
 class Shooting:
@@ -87,9 +140,7 @@ class Shooting:
         return r_h0
 
     def _tmax(self, mat, r_c, r_m, rtol):
-        L = 1.0 / r_c
-        a_m, b_m, _ = sh.region3(mat, L, math.log(r_m / r_c), int_rtol(rtol))
-        return mat.T_radial(a_m, b_m)
+        return _tmax_cached(_MatKey(mat), float(r_c), float(r_m), int_rtol(rtol))
 
     def T_max(self, mat, r_c, r_m, rtol):
         self.check_rim(mat, r_c, r_m, rtol)
@@ -106,91 +157,66 @@ class Shooting:
         return self.state(mat, r_c, q, r_m, rtol, T_ext=T_ext, pre=pre)
 
     def _solve_q(self, mat, r_c, T_ext, r_m, rtol, q_guess=None):
-        """Hole stretch ``q`` with edge tension ``T_ext``: a root of ``T_ext(q)`` on
-        ``[1, 1/r_c]`` (``T_ext(1) = 0``, ``T_ext(1/r_c) = T_max``).
-
-        Coarse-to-fine: the root is first found with cheap integrations (secant in
-        coordinates that make ``T_ext(q)`` nearly straight), then polished by secant
-        steps at full accuracy. Returns ``(q, (r_h, N_c) at q or None)``.
-        """
-        L = 1.0 / r_c
-        tmax = self._tmax(mat, r_c, r_m, max(rtol, T_MAX_COARSE / int_rtol(1.0)))
-        if T_ext > tmax * (1.0 - 1e-3):
+        """Hole stretch ``q`` with edge tension ``T_ext``, and ``(r_h, N_c)`` there."""
+        tmax = self._tmax(mat, r_c, r_m, max(rtol, T_MAX_COARSE / INT_RTOL_FACTOR))
+        if T_ext > tmax * (1.0 - NEAR_T_MAX):
             tmax = self._tmax(mat, r_c, r_m, rtol)
         if T_ext >= tmax:
             raise NoEquilibriumError(
                 f"T_ext = {T_ext:.6g}: at or above T_max(r_c={r_c:g}) = {tmax:.6g}, "
                 "no fold can hold"
             )
-        # Near T_max, mu_c ~ -ln(1/r_c - q)/pi amplifies an error in q by about
-        # T_max / (T_max - T_ext): integrate that much more tightly there.
-        irt = int_rtol(rtol) * max(1e-4, min(1.0, 3.0 * (tmax - T_ext) / tmax))
-        memo = {}
-        coarse_pts = []
-
-        def g(q, tol):
-            if q == 1.0:
-                return -T_ext
-            if q == L:
-                return tmax - T_ext
-            T, r_h, N_c = sh.T_ext_of(mat, q, r_c, r_m, tol)
-            if tol == irt:
-                memo[q] = (r_h, N_c)
-            else:
-                coarse_pts.append((q, T - T_ext))
-            return T - T_ext
-
-        gap = (L - 1.0) * min(1.0, (tmax - T_ext) / tmax)
-        xtol = max(1e-3 * irt * gap, 4e-16 * L)
-        # the coarse stage must resolve how far T_ext is from T_max
-        coarse = max(irt, min(COARSE_RTOL, 1e-2 * (tmax - T_ext) / tmax))
-        if q_guess is not None and 1.0 < q_guess < L:
-            q0 = q_guess
-        else:
-            qtol = 10 * coarse * gap if coarse > irt else xtol
-            q0 = _coarse_root(lambda q: g(q, coarse), T_ext, tmax, L, qtol)
-        if coarse > irt or q_guess is not None:
-            # stop at the noise floor of the integration (|T_ext error| ~ irt T_ext)
-            ftol = 0.3 * irt * T_ext
-            (qa, fa), (qb, fb) = coarse_pts[-2:] if len(coarse_pts) >= 2 else ((0, 0), (0, 0))
-            f0 = g(q0, irt)
-            fine = lambda q: g(q, irt)  # noqa: E731
-            if abs(f0) > ftol and qa != qb and fa != fb:
-                # Newton step with the coarse stage's secant slope, then secant
-                q1 = q0 - f0 * (qb - qa) / (fb - fa)
-                q1 = q1 if 1.0 < q1 < L else 0.5 * (q0 + (L if q1 >= L else 1.0))
-                q0 = secant(fine, q1, 0.0, xtol, 1.0, L, ftol=ftol, f0=(q0, f0), what="q")
-            elif abs(f0) > ftol:
-                q0 = secant(fine, q0, 10 * coarse * gap, xtol, 1.0, L, ftol=ftol, what="q")
-        q0 = min(max(q0, math.nextafter(1.0, L)), math.nextafter(L, 1.0))  # a fold, however thin
-        return q0, memo.get(q0)
+        gain = TIGHTEN_GAIN * (tmax - T_ext) / tmax
+        irt = int_rtol(rtol) * max(TIGHTEN_FLOOR, min(1.0, gain))
+        root = QRoot(mat, r_c, r_m, T_ext, tmax, irt)
+        key = (_MatKey(mat), r_c, r_m, rtol)
+        curve = _CURVES.get(key)
+        q, pre = root.solve(q_guess, curve if q_guess is not None else None)
+        if curve is None:
+            if len(_CURVES) >= CURVES_KEPT:
+                _CURVES.clear()
+            curve = _CURVES[key] = Curve()
+        curve.remember(root, T_ext, q)
+        return q, pre
 
     def at_hole(self, mat, r_c, r_h, r_m, rtol):
         self.check_rim(mat, r_c, r_m, rtol)
         L = 1.0 / r_c
         target = math.log(r_h / r_c)
         irt = int_rtol(rtol)
+        last = {}
 
         def g(q):
-            return sh.region2(mat, q, r_c, irt)[1] - target
+            _, tau, N_c, _ = sh.region2(mat, q, r_c, irt)
+            last[q] = N_c
+            return tau - target
 
         lo = 1.0
-        while g(lo) < 0.0:
+        while (g_lo := g(lo)) < 0.0:
             lo *= 0.5
             if lo < 1e-3:
                 raise NoEquilibriumError(f"no fold reaches r_h = {r_h:g} from r_c = {r_c:g}")
         a_edge = sh.hole_state(mat, L) if mat.l1_free(L) > 0 else 1.0
         gap_est = max(target * (a_edge + L), 1e-300)
         xtol = max(1e-3 * irt * min(gap_est, 1.0), 1e-16 * L)
-        q = brent(g, lo, L, xtol, what="q at hole")
-        return self.state(mat, r_c, q, r_m, rtol, r_h=r_h)
+        q = brent(g, lo, L, xtol, what="q at hole", fa=g_lo)
+        pre = (r_h, last[q]) if q in last else None
+        return self.state(mat, r_c, q, r_m, rtol, r_h=r_h, pre=pre)
 
-    def _mu_of_u(self, mat, r_c, rtol):
-        """``mu_c`` as a function of ``u = ln(1/r_c - q)`` (region 2 alone)."""
+    def _mu_of_u(self, mat, r_c, rtol, last=None):
+        """``mu_c`` as a function of ``u = ln(1/r_c - q)`` (region 2 alone); ``last[u]``
+        keeps ``(r_h, N_c)`` of every evaluation."""
         L = 1.0 / r_c
         irt = int_rtol(rtol)
         W1_top = mat.W1(L, L)
-        return lambda u: capstan_mu_c(W1_top, sh.region2(mat, L - math.exp(u), r_c, irt)[2])
+        last = {} if last is None else last
+
+        def mu(u):
+            _, tau, N_c, _ = sh.region2(mat, L - math.exp(u), r_c, irt)
+            last[u] = (r_c * math.exp(tau), N_c)
+            return capstan_mu_c(W1_top, N_c)
+
+        return mu
 
     def mu_rest(self, mat, r_c, r_m, rtol):
         return self._mu_of_u(mat, r_c, rtol)(math.log(1.0 / r_c - 1.0))
@@ -198,7 +224,8 @@ class Shooting:
     def at_release(self, mat, r_c, mu_s, r_m, rtol):
         self.check_rim(mat, r_c, r_m, rtol)
         L = 1.0 / r_c
-        mu_of = self._mu_of_u(mat, r_c, rtol)
+        last = {}
+        mu_of = self._mu_of_u(mat, r_c, rtol, last)
         u_hi = math.log(L - 1.0)
         mu0 = mu_of(u_hi)
         if mu0 > mu_s:
@@ -209,14 +236,22 @@ class Shooting:
                 key="mu_s",
             )
         if mu0 == mu_s:
-            return self.state(mat, r_c, 1.0, r_m, rtol, T_ext=0.0)
+            return self.state(mat, r_c, 1.0, r_m, rtol, T_ext=0.0, pre=last[u_hi])
         u_lo = u_hi - 5.0
-        while mu_of(u_lo) < mu_s:
+        while (mu_lo := mu_of(u_lo)) < mu_s:
             u_lo -= 5.0
             if u_lo < u_hi - 600:
                 raise SolverError("release_tension: bracket search failed")
-        u = brent(lambda u: mu_of(u) - mu_s, u_lo, u_hi, 1e-3 * int_rtol(rtol), what="release")
-        st = self.state(mat, r_c, L - math.exp(u), r_m, rtol)
+        u = brent(
+            lambda u: mu_of(u) - mu_s,
+            u_lo,
+            u_hi,
+            1e-3 * int_rtol(rtol),
+            what="release",
+            fa=mu_lo - mu_s,
+            fb=mu0 - mu_s,
+        )
+        st = self.state(mat, r_c, L - math.exp(u), r_m, rtol, pre=last.get(u))
         if not st.valid:
             raise NotRealizableError(f"release state not realizable: {st.reason}")
         return st
@@ -253,24 +288,3 @@ class Shooting:
     batch_release = staticmethod(gb.release_batch)
     batch_rim_radius = staticmethod(gb.rim_radius_batch)
     fold_family = staticmethod(gb.fold_family)
-
-
-def _coarse_root(g, T_ext, tmax, L, qtol):
-    """Root of ``g(q) = T_ext(q) - T_ext`` on ``[1, L]`` in coordinates that make it
-    nearly straight: ``y = T_ext(q)/T_max`` is close to ``1 - (1 - x)^p`` with
-    ``x = (q - 1)/(L - 1)``, so ``ln(1 - y)`` is nearly linear in ``psi = ln(1 - x)``.
-    Secant in ``psi`` from the known end ``psi = 0`` (``q = 1``, ``T_ext = 0``)."""
-    lyt = math.log1p(-T_ext / tmax)
-
-    def q_of(psi):
-        return 1.0 - math.expm1(psi) * (L - 1.0)
-
-    def F(psi):
-        y = (g(q_of(psi)) + T_ext) / tmax
-        return math.log1p(-y) - lyt if y < 1.0 else -1e300
-
-    psi_lo = math.log(1e-15)
-    psi1 = max(0.5 * lyt, psi_lo)  # the p = 2 guess
-    # no Brent fallback here: the fine stage that follows has a guaranteed bracket
-    psi = secant(F, psi1, 0.0, qtol / (L - 1.0), psi_lo, 0.0, f0=(0.0, -lyt), fallback=False)
-    return q_of(psi)

@@ -3,9 +3,11 @@ together with numpy (the ``"shooting"`` solver's array half).
 
 Same physics and formulation as the scalar solver (phase-plane shooting from the
 hole, :mod:`ctrt_sim.model.shooting`), vectorised: each region is integrated for
-the whole batch with one shared step, and the hole stretch ``q`` of every element
-is found by a vectorised Illinois iteration in the same linearising coordinates
-as the scalar solver. Inputs arrive checked and flattened (:mod:`ctrt_sim.model.batch`).
+the whole batch at once (each element with its own step), and the hole stretch
+``q`` of every element is found in the same linearising coordinates as the scalar
+solver, by a batch secant from a fold family where many elements share an ``r_c``
+(the stick phase of a push) and by a vectorised Illinois iteration otherwise.
+Inputs arrive checked and flattened (:mod:`ctrt_sim.model.batch`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,10 @@ from .capstan import top_tension
 from .materials import radial_tension
 
 Z_FAR = math.log(1e-15)  # a fold 1e-15 from vanishing: the far end of the q bracket
+FAMILY_N = 48  # states per distinct r_c of the fold family that gives first guesses
+FAMILY_SHARE = 0.25  # ... when the families cost at most this share of the batch
+FAMILY_REACH = 1.05  # the family reaches a little past the deepest guess (p >= 1)
+SECANT_PASSES = 6  # passes of the batch secant before Illinois takes the rest
 
 
 def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
@@ -29,14 +35,14 @@ def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
     The root is sought in coordinates that make the function nearly straight:
     ``y = T_ext/T_max ~ 1 - (1 - x)^p`` with ``x = (q - 1)/(L - 1)``, so
     ``F = ln(1 - y) - ln(1 - T/T_max)`` is close to linear in ``z = ln(1 - x)``.
-    ``F(0) = -ln(1 - T/T_max) > 0`` is exact; the far end ``z = ln(1e-15)`` starts
-    from the ``p = 2`` model.
+    Where many elements share an ``r_c`` (a push at frozen ``r_c``), a secant from
+    first guesses read off a fold family (:func:`_family_guess`) settles most of them
+    in two or three passes; the rest, or every element otherwise, by Illinois on
+    the whole bracket: ``F(0) = -ln(1 - T/T_max) > 0`` is exact, the far end
+    ``z = ln(1e-15)`` starts from the ``p = 2`` model.
     """
     lyt = np.log1p(-T / tmax)
-    q = np.full_like(rc, np.nan)
-    tau_c = np.full_like(rc, np.nan)
-    N_c = np.full_like(rc, np.nan)
-    last_T = np.full_like(rc, np.nan)
+    q, tau_c, N_c, last_T = (np.full_like(rc, np.nan) for _ in range(4))
 
     def F(z, idx):
         x = 1.0 - np.expm1(z) * (L[idx] - 1.0)
@@ -51,8 +57,76 @@ def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
         close = np.abs(last_T[idx] - T[idx]) <= 1e-3 * rtol * np.maximum(T[idx], 1e-300)
         return close | (np.abs(b - a) <= 1e-3 * rtol * np.abs(z))
 
-    illinois(F, np.full_like(rc, Z_FAR), np.zeros_like(rc), 2.0 * Z_FAR - lyt, -lyt, converged, 60)
+    todo = np.arange(rc.size)
+    guess = _family_guess(mat, rc, L, tmax, lyt, r_m, rtol)
+    if guess is not None:
+        todo = _secant(F, converged, *guess)
+    if todo.size:
+        zs = illinois(
+            lambda z, i: F(z, todo[i]),
+            np.full(todo.size, Z_FAR),
+            np.zeros(todo.size),
+            2.0 * Z_FAR - lyt[todo],
+            -lyt[todo],
+            lambda i, z, fz, a, b: converged(todo[i], z, fz, a, b),
+            60,
+        )
+        del zs
     return q, tau_c, N_c
+
+
+def _family_guess(mat, rc, L, tmax, lyt, r_m, rtol):
+    """First guesses ``z`` and slopes ``dF/dz`` per element, read off a fold family of
+    ``FAMILY_N`` states per distinct ``r_c`` (``F`` is nearly linear in ``z``, so
+    linear interpolation of ``z`` against ``ln(1 - T_ext/T_max)`` is close); None when
+    the families would cost more than ``FAMILY_SHARE`` of the batch."""
+    uniq, first, inv = np.unique(rc, return_index=True, return_inverse=True)
+    inv = inv.ravel()
+    if uniq.size * FAMILY_N > FAMILY_SHARE * rc.size:
+        return None
+    z_lo = np.zeros(uniq.size)
+    np.minimum.at(z_lo, inv, lyt)  # the deepest ln(1 - T/T_max) of each r_c
+    # from the deepest guess (p >= 1: z >= ln(1 - T/T_max)) up to rest, z = 0
+    grid = (FAMILY_REACH * z_lo)[:, None] * np.linspace(1.0, 0.0, FAMILY_N)[None, :]
+    rc_f, tmax_f = np.repeat(uniq, FAMILY_N), np.repeat(tmax[first], FAMILY_N)
+    x = 1.0 - np.expm1(grid.ravel()) * (1.0 / rc_f - 1.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tau, _ = sh.region2_batch(mat, x, 1.0 / rc_f, rtol)
+        a_m, b_m = sh.region3_batch(mat, x, np.log(r_m / (rc_f * np.exp(tau))), rtol)
+        Tf = mat.T_radial(a_m, b_m)
+    Y = np.log1p(-np.minimum(Tf / tmax_f, 1.0 - 1e-16)).reshape(uniq.size, FAMILY_N)
+    z0, slope = np.full(rc.size, np.nan), np.full(rc.size, np.nan)
+    for k in range(uniq.size):  # along the grid z rises to 0 and so does Y
+        Yk, zk = Y[k], grid[k]
+        good = np.isfinite(Yk)
+        if good.sum() < 3 or np.any(np.diff(Yk[good]) <= 0):
+            continue
+        sel = inv == k
+        z0[sel] = np.interp(lyt[sel], Yk[good], zk[good])
+        slope[sel] = np.interp(z0[sel], zk[good], np.gradient(Yk[good], zk[good]))
+    return z0, slope
+
+
+def _secant(F, converged, z0, slope):
+    """A batch secant from ``z0`` with first slopes ``slope``; returns the indices of
+    the elements it did not settle within ``SECANT_PASSES``."""
+    idx = np.flatnonzero(np.isfinite(z0) & np.isfinite(slope) & (slope > 0))
+    rest = np.setdiff1d(np.arange(z0.size), idx)
+    z, s = z0[idx], slope[idx]
+    z_prev = f_prev = None
+    for _ in range(SECANT_PASSES):
+        if not idx.size:
+            break
+        f = F(z, idx)
+        if z_prev is not None:
+            dz = z - z_prev
+            s = np.where((dz != 0) & (f != f_prev), (f - f_prev) / np.where(dz != 0, dz, 1.0), s)
+        step = f / s
+        done = converged(idx, z, f, z - step, z) | ~np.isfinite(f)
+        keep = ~done
+        z_prev, f_prev = z[keep], f[keep]
+        z, s, idx = np.clip((z - step)[keep], Z_FAR, -1e-300), s[keep], idx[keep]
+    return np.concatenate([rest, idx]).astype(int)
 
 
 def equilibrium_batch(mat, rc, T, r_m, rtol):
@@ -61,9 +135,10 @@ def equilibrium_batch(mat, rc, T, r_m, rtol):
     W1_top = mat.derivs(L, L)[0]
     top_ok = mat.top_within_limit(rc)
     tmax = np.full_like(rc, np.nan)
-    if top_ok.any():
-        a_m, b_m = sh.region3_batch(mat, L[top_ok], np.log(r_m / rc[top_ok]), rtol)
-        tmax[top_ok] = mat.T_radial(a_m, b_m)
+    if top_ok.any():  # T_max depends on r_c alone: once per distinct r_c
+        uniq, inv = np.unique(rc[top_ok], return_inverse=True)
+        a_m, b_m = sh.region3_batch(mat, 1.0 / uniq, np.log(r_m / uniq), rtol)
+        tmax[top_ok] = mat.T_radial(a_m, b_m)[inv.ravel()]
     ok = top_ok & (T < tmax)
     q = np.where(T == 0, 1.0, np.nan)
     tau_c = np.full_like(rc, np.nan)
@@ -116,8 +191,9 @@ def release_batch(mat, rc, mu, r_m, rtol):
     u_hi = np.log(L - 1.0)
     mu_rest = np.full_like(rc, np.nan)
     top_ok = np.flatnonzero(mat.top_within_limit(rc))  # beyond a material's limit: no pocket
-    if top_ok.size:
-        mu_rest[top_ok] = mu_of(u_hi[top_ok], top_ok)
+    if top_ok.size:  # at rest (q = 1) mu_c depends on r_c alone: once per distinct r_c
+        first, inv = np.unique(rc[top_ok], return_index=True, return_inverse=True)[1:]
+        mu_rest[top_ok] = mu_of(u_hi[top_ok[first]], top_ok[first])[inv.ravel()]
     holds = mu_rest <= mu
     # bracket: mu_c ~ -(u)/pi + c near the corner, so step u down until mu_c > mu_s
     u_lo = u_hi - 5.0

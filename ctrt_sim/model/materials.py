@@ -19,6 +19,41 @@ from dataclasses import dataclass
 
 from ..errors import InputError
 
+L1_LO, L1_HI = 1e-6, 1e6  # the bracket of the tension-free radial stretch
+L1_ITER = 100  # safeguarded Newton steps at most
+L1_RTOL = 1e-15  # ... until a step is this small, relative
+
+
+def _l1_free_newton(derivs, b):
+    """``W_1(a, b) = 0`` for an array ``b`` (see :meth:`Material.l1_free`), elementwise
+    the same bracket, start and safeguarded Newton steps; ``nan`` where no root."""
+    import numpy as np
+
+    hi = np.where(b > 0, 1.0 / np.sqrt(b), 1.0)
+    alive = np.ones(b.shape, bool)
+    while True:  # widen the bracket until W_1(hi) >= 0 (as the scalar loop does)
+        short = alive & (derivs(hi, b)[0] < 0.0)
+        if not short.any():
+            break
+        hi = np.where(short, 2.0 * hi, hi)
+        alive &= hi <= L1_HI
+    lo = np.full(b.shape, L1_LO)
+    alive &= ~(derivs(lo, b)[0] > 0.0)
+    a = np.clip(1.0 / np.sqrt(b), lo, hi)
+    idx = np.flatnonzero(alive)  # the elements still iterating
+    for _ in range(L1_ITER):
+        if not idx.size:
+            break
+        ai, bi, lo_i, hi_i = a[idx], b[idx], lo[idx], hi[idx]
+        w1, _, w11, _ = derivs(ai, bi)
+        up = w1 > 0
+        hi_i, lo_i = np.where(up, ai, hi_i), np.where(up, lo_i, ai)
+        a_new = ai - np.where(w11 > 0, w1 / w11, np.inf)
+        a_new = np.where((lo_i < a_new) & (a_new < hi_i), a_new, 0.5 * (lo_i + hi_i))
+        a[idx], lo[idx], hi[idx] = a_new, lo_i, hi_i
+        idx = idx[np.abs(a_new - ai) > L1_RTOL * ai]
+    return np.where(alive, a, np.nan)
+
 
 def radial_tension(W1, l2):
     """Radial tension per deformed length in T0 from the stress ``W_1``: ``W_1 / (4 l2)``.
@@ -61,6 +96,9 @@ class Material:
     def top_within_limit(self, r_c):
         """Whether the stretch on top of the coin, ``l1 = l2 = 1/r_c``, is within the
         material's limit (Gent locks; the others have none). Floats or arrays of ``r_c``."""
+        if isinstance(r_c, float):  # the scalar path: no numpy
+            W1 = self.derivs(1.0 / r_c, 1.0 / r_c)[0]
+            return math.isfinite(W1) and W1 > 0
         import numpy as np
 
         L = 1.0 / np.asarray(r_c, dtype=float)
@@ -87,16 +125,16 @@ class Material:
         ``nan`` where no positive root exists (caller flags it). Default:
         safeguarded Newton from the neo-Hookean value ``b**-0.5``.
         """
-        lo, hi = 1e-6, 1.0 / math.sqrt(b) if b > 0 else 1.0
+        lo, hi = L1_LO, 1.0 / math.sqrt(b) if b > 0 else 1.0
         while self.W1(hi, b) < 0.0:
             hi *= 2.0
-            if hi > 1e6:
+            if hi > L1_HI:
                 return math.nan
         if self.W1(lo, b) > 0.0:
             return math.nan
         a = 1.0 / math.sqrt(b)
         a = min(max(a, lo), hi)
-        for _ in range(100):
+        for _ in range(L1_ITER):
             w1, _, w11, _ = self.derivs(a, b)
             if w1 > 0:
                 hi = a
@@ -106,16 +144,22 @@ class Material:
             a_new = a - step
             if not lo < a_new < hi:
                 a_new = 0.5 * (lo + hi)
-            if abs(a_new - a) <= 1e-15 * a:
+            if abs(a_new - a) <= L1_RTOL * a:
                 return a_new
             a = a_new
         return a
 
     def l1_free_vec(self, b):
-        """Array version of :meth:`l1_free` (elementwise; ``nan`` where no root)."""
+        """Array version of :meth:`l1_free` (``nan`` where no root): the same safeguarded
+        Newton on all elements at once (``derivs`` must take arrays, as the batch
+        solver needs anyway)."""
         import numpy as np
 
-        return np.array([self.l1_free(float(x)) for x in np.ravel(b)]).reshape(np.shape(b))
+        b = np.asarray(b, dtype=float)
+        flat = b.ravel()
+        with np.errstate(all="ignore"):
+            a = _l1_free_newton(self.derivs, flat)
+        return a.reshape(b.shape)
 
     def __repr__(self) -> str:
         return self.name

@@ -34,6 +34,9 @@ from . import _dop853
 
 _LIMIT = "a stretch beyond the material's limit (Gent locking) is reached"
 ATOL_FACTOR = 1e-6  # absolute tolerance of the region integrations, relative to rtol
+# A trial stage outside the domain (no fold, past a locking stretch) rejects the step and
+# the integrator retries shorter; only a trajectory that itself leaves the domain raises.
+REJECT = (FoldLostError, BeyondLimitError)
 
 
 def region2_rates(W, a, b, N):
@@ -105,7 +108,14 @@ def region2(mat, q: float, r_c: float, rtol: float, n_eval: int = 0):
     a0 = hole_state(mat, q)
     t_eval = [q + (b_end - q) * i / (n_eval - 1) for i in range(n_eval)] if n_eval else None
     sol = _dop853.solve(
-        _rhs2(mat), q, b_end, (a0, 0.0, 0.0), rtol=rtol, atol=rtol * ATOL_FACTOR, t_eval=t_eval
+        _rhs2(mat),
+        q,
+        b_end,
+        (a0, 0.0, 0.0),
+        rtol=rtol,
+        atol=rtol * ATOL_FACTOR,
+        t_eval=t_eval,
+        reject=REJECT,
     )
     a_c, tau_c, N_c = sol.y
     return a_c, tau_c, N_c, sol
@@ -120,7 +130,14 @@ def region3(mat, q: float, t_end: float, rtol: float, n_eval: int = 0):
     a0 = hole_state(mat, q)
     t_eval = [t_end * i / (n_eval - 1) for i in range(n_eval)] if n_eval else None
     sol = _dop853.solve(
-        _rhs3(mat), 0.0, t_end, (a0, q), rtol=rtol, atol=rtol * ATOL_FACTOR, t_eval=t_eval
+        _rhs3(mat),
+        0.0,
+        t_end,
+        (a0, q),
+        rtol=rtol,
+        atol=rtol * ATOL_FACTOR,
+        t_eval=t_eval,
+        reject=REJECT,
     )
     a_m, b_m = sol.y
     return a_m, b_m, sol
@@ -152,18 +169,19 @@ def region2_batch(mat, q, L, rtol):
 
     a0 = mat.l1_free_vec(q)
     lq = np.log(q)
-    span = np.log(L) - lq
     derivs = mat.derivs
 
-    def f(s, y):
+    def f(s, y, p):
         a, _, N = y
+        lq, span = p
         b = np.exp(lq + s * span)
         da, dtau, dN = region2_rates(derivs(a, b), a, b, N)
         g = span * b  # d b / d s
         return (g * da, g * dtau, g * dN)
 
+    zero = np.zeros_like(q)
     a, tau, N = _dop853.solve_batch(
-        f, (a0, np.zeros_like(q), np.zeros_like(q)), rtol, ATOL_FACTOR * rtol
+        f, (a0, zero, zero), rtol, ATOL_FACTOR * rtol, params=(lq, np.log(L) - lq)
     )
     bad = ~(a0 > 0) | ~(a > 0)
     return np.where(bad, np.nan, tau), np.where(bad, np.nan, N)
@@ -174,9 +192,12 @@ def region3_batch(mat, q, t_end, rtol):
     at the rim (``t = s t_end``, ``s`` in ``[0, 1]``)."""
     derivs = mat.derivs
 
-    def f(s, y):
+    def f(s, y, p):
         a, b = y
+        (t_end,) = p
         da, db = region3_rates(derivs(a, b), a, b)
         return (t_end * da, t_end * db)
 
-    return _dop853.solve_batch(f, (mat.l1_free_vec(q), q.copy()), rtol, ATOL_FACTOR * rtol)
+    return _dop853.solve_batch(
+        f, (mat.l1_free_vec(q), q.copy()), rtol, ATOL_FACTOR * rtol, params=(t_end,)
+    )

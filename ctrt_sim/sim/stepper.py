@@ -44,7 +44,7 @@ N_SUB = 40  # sub-states drawn through a long slip
 DR_DRAW = 0.05  # a slip this long in r_c gets all N_SUB sub-states; shorter ones fewer
 T_TIE = 1e-12  # T_ext this close to the release tension is the release tension
 MODEL_LIMIT = "not realizable"
-N_BATCH = 16  # a stick phase with this many output steps is solved as one batch
+N_BATCH = 200  # a stick phase with this many output steps is solved as one batch
 MAX_PHASES = 100_000  # a guard: every phase ends at an event that moves time or r_c on
 
 

@@ -59,6 +59,7 @@ DEFAULT_MATERIALS = (
 )
 MAP_KEYS = ("r_c", "mu_s", "materials", "r_m", "rtol", "mark")
 MAX_MAP_POINTS = 1_000_000
+PARALLEL_MIN_POINTS = 40_000  # below this a process pool costs more than it saves (~0.5 s)
 OUTCOMES = ("holds", "cannot_hold", "beyond_limit", "not_realizable", "failed")
 MAP_COLUMNS = [
     "material",
@@ -102,6 +103,8 @@ class MapResult:
     data: dict[str, dict] = field(default_factory=dict)
     seconds: dict[str, float] = field(default_factory=dict)
     marks: dict[str, dict] = field(default_factory=dict)  # values at spec.mark
+    wall_s: float = 0.0
+    workers: int = 1
 
 
 def material_label(model: str, params: dict) -> str:
@@ -326,16 +329,80 @@ def release_map(r_c, mu_s, *, material="neo-hookean", r_m: float = 1.2, rtol: fl
     return res
 
 
-def compute_map(spec: MapSpec) -> MapResult:
-    """Solve the map for every material of ``spec``; timings in ``MapResult.seconds``."""
+def _columns(model, params, cols, spec):
+    """One task of a parallel map: ``release_map`` on the r_c columns ``cols`` (indices)."""
+    t = time.perf_counter()
+    mat = get_material(model, **params)
+    rc = [spec.r_c[j] for j in cols]
+    d = release_map(rc, spec.mu_s, material=mat, r_m=spec.r_m, rtol=spec.rtol)
+    return d, time.perf_counter() - t
+
+
+def _solve_parallel(spec: MapSpec, workers: int) -> dict:
+    """``{(model, params) index: (data, seconds)}``: every material's columns split into
+    ``workers`` interleaved sets (small r_c, the costly columns, spread evenly) and solved
+    on a process pool. Elements are solved independently, so the result equals the
+    serial one exactly."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    n = len(spec.r_c)
+    chunks = [list(range(j, n, workers)) for j in range(min(workers, n))]
+    ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
+    out = {}
+    with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+        futs = {
+            (i, k): pool.submit(_columns, model, params, cols, spec)
+            for i, (model, params) in enumerate(spec.materials)
+            for k, cols in enumerate(chunks)
+        }
+        for i in range(len(spec.materials)):
+            parts = [futs[(i, k)].result() for k in range(len(chunks))]
+            data = {}
+            for key in parts[0][0]:
+                first = parts[0][0][key]
+                v = np.empty((len(spec.mu_s), n), dtype=first.dtype)
+                for (d, _), cols in zip(parts, chunks, strict=True):
+                    v[:, cols] = d[key]
+                data[key] = v
+            out[i] = (data, sum(sec for _, sec in parts))
+    return out
+
+
+def compute_map(spec: MapSpec, workers: int | None = None) -> MapResult:
+    """Solve the map for every material of ``spec``.
+
+    Parameters
+    ----------
+    spec : MapSpec
+        The validated ``[map]`` table.
+    workers : int, optional
+        Local processes. With more than one, and at least ``PARALLEL_MIN_POINTS`` points,
+        the materials' ``r_c`` columns are shared out on a process pool (results are
+        identical to a serial run); otherwise everything runs here.
+
+    Returns
+    -------
+    MapResult
+        ``seconds`` holds each material's compute time (summed over its workers),
+        ``wall_s`` the time of the whole map.
+    """
+    t0 = time.perf_counter()
     res = MapResult(spec, [])
-    for model, params in spec.materials:
+    n_points = len(spec.r_c) * len(spec.mu_s) * len(spec.materials)
+    parallel = workers is not None and workers > 1 and n_points >= PARALLEL_MIN_POINTS
+    solved = _solve_parallel(spec, workers) if parallel else {}
+    res.workers = workers if parallel else 1
+    T0 = spec.T0_N_per_m
+    for i, (model, params) in enumerate(spec.materials):
         mat = get_material(model, **params)
         label = repr(mat)
-        t = time.perf_counter()
-        d = release_map(spec.r_c, spec.mu_s, material=mat, r_m=spec.r_m, rtol=spec.rtol)
-        res.seconds[label] = time.perf_counter() - t
-        T0 = spec.T0_N_per_m
+        if i in solved:
+            d, res.seconds[label] = solved[i]
+        else:
+            t = time.perf_counter()
+            d = release_map(spec.r_c, spec.mu_s, material=mat, r_m=spec.r_m, rtol=spec.rtol)
+            res.seconds[label] = time.perf_counter() - t
         if T0 is not None:
             d["T_release_N_per_m"] = d["T_release"] * T0
             d["edge_force_N"] = capstan.edge_force_N(
@@ -344,16 +411,20 @@ def compute_map(spec: MapSpec) -> MapResult:
         res.labels.append(label)
         res.data[label] = d
         if spec.mark is not None:
-            m = release_map(
-                [spec.mark[0]], [spec.mark[1]], material=mat, r_m=spec.r_m, rtol=spec.rtol
-            )
-            m = {k: v[0, 0] for k, v in m.items()}
-            if T0 is not None:
-                m["edge_force_N"] = capstan.edge_force_N(
-                    m["T_release"], T0, m["R_rim"], spec.units["coin_radius_mm"]
-                )
-            res.marks[label] = m
+            res.marks[label] = _mark(spec, mat, T0)
+    res.wall_s = time.perf_counter() - t0
     return res
+
+
+def _mark(spec, mat, T0):
+    """The values at ``spec.mark`` for one material."""
+    m = release_map([spec.mark[0]], [spec.mark[1]], material=mat, r_m=spec.r_m, rtol=spec.rtol)
+    m = {k: v[0, 0] for k, v in m.items()}
+    if T0 is not None:
+        m["edge_force_N"] = capstan.edge_force_N(
+            m["T_release"], T0, m["R_rim"], spec.units["coin_radius_mm"]
+        )
+    return m
 
 
 # ----------------------------------------------------------------------------- writing

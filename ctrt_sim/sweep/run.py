@@ -32,6 +32,8 @@ class SweepRun:
     wall_s: float = 0.0
     written: list = field(default_factory=list)
     map_seconds: dict = field(default_factory=dict)
+    map_wall_s: float = 0.0
+    map_workers: int = 1
     warnings: list = field(default_factory=list)
 
 
@@ -108,6 +110,7 @@ def run_sweep(
         Where the points run.
     workers : int, optional
         Local processes (default: all cores), or the most points in flight on Dask.
+        A large map shares its ``r_c`` columns among the local processes too.
     address : str, optional
         Dask scheduler address (executor ``dask``).
     client : distributed.Client, optional
@@ -146,8 +149,12 @@ def run_sweep(
         from .map import compute_map, write_map_csv
         from .map_plot import plot_map
 
-        m = compute_map(sweep.map)
+        # the map shares its r_c columns among local processes, like the grid's points (on
+        # Dask too it runs here: one map is seconds of work, not worth shipping out)
+        local = workers or os.cpu_count() or 1
+        m = compute_map(sweep.map, workers=local if executor == "local" else 1)
         res.map_seconds = dict(m.seconds)
+        res.map_wall_s, res.map_workers = m.wall_s, m.workers
         res.written.append(atomic_write(out / MAP_CSV, lambda p: write_map_csv(m, p)))
         res.written.append(atomic_write(out / MAP_PNG, lambda p: plot_map(m, p)))
     res.wall_s = time.perf_counter() - t0
@@ -213,5 +220,7 @@ def _summary(res: SweepRun) -> dict:
         "computed_now": len(res.computed),
         "already_done": len(res.skipped),
         "map_seconds": res.map_seconds,
+        "map_wall_s": res.map_wall_s,
+        "map_workers": res.map_workers,
         "wall_time_s": res.wall_s,
     }

@@ -1,5 +1,5 @@
 """`ctrt-sim bench --quick` runs from a plain (non-editable) install, in another folder,
-and writes well-formed tables (not a timing test)."""
+and writes well-formed tables, the speed goals among them (not a timing test)."""
 
 import csv
 import math
@@ -23,6 +23,7 @@ def test_quick_bench_writes_tables_and_plots(installed_copy):
     tmp_path = work / "bench"
     for name in ("equilibrium", "integrators", "stepping"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+    assert (tmp_path / "goals.md").exists()
     eq = _read(tmp_path / "equilibrium.csv")
     methods = {r["method"] for r in eq}
     assert len(methods - {"Hookean closed form (floor)"}) >= 4
@@ -38,6 +39,28 @@ def test_quick_bench_writes_tables_and_plots(installed_copy):
     assert {r["material"] for r in sc} == {"hookean", "neo-hookean", "mooney-rivlin", "gent"}
     sw = _read(tmp_path / "sweep_scaling.csv")
     assert [int(r["workers"]) for r in sw] == [1, 2] and all(float(r["wall_s"]) > 0 for r in sw)
+    _check_goals(tmp_path)
+
+
+GOALS = ("1 solve", "2 equilibrium", "3 warm start", "4 output steps", "5 animation", "6 map")
+
+
+def _check_goals(folder):
+    """goals.csv: every goal measured, every value a finite positive number with its spread
+    around it, a verdict wherever there is a target; goals.md the same rows."""
+    rows = _read(folder / "goals.csv")
+    head = (folder / "goals.csv").read_text().splitlines()[0]
+    assert "load_avg_1min=" in head and "numpy=" in head and "date=" in head
+    assert {r["goal"] for r in rows} == set(GOALS)
+    for r in rows:
+        v, lo, hi = (float(r[k]) for k in ("value", "lo", "hi"))
+        assert all(math.isfinite(x) and x > 0 for x in (v, lo, hi)), r
+        assert lo <= v <= hi and int(r["repeats"]) >= 1, r
+        assert r["met"] in ("yes", "no") if r["target"] else r["met"] == "n/a", r
+    ratios = [r for r in rows if r["unit"] == "x"]
+    assert len(ratios) >= 8  # each goal is a ratio measured side by side
+    md = (folder / "goals.md").read_text()
+    assert md.count("\n| ") == len(rows) + 1 and "repeats" in md
 
 
 @pytest.mark.slow

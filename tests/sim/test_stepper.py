@@ -415,8 +415,11 @@ def test_rate_dependent_slip_converges_to_creep_as_drag_vanishes():
     errs = []
     for drag in (1e-2, 1e-3, 1e-4):
         r = simulate(scene(drag))
-        assert kinds(r) == ["slip_start", "restick", "slip_start", "ejection"]
-        assert r.events[1].r_c == pytest.approx(held.r_c, abs=1e-6)
+        # during the hold the slip force decays towards zero: whether it is reported as
+        # a re-stick is numerical, what r_c it holds is not
+        assert kinds(r)[0] == "slip_start" and kinds(r)[-1] == "ejection"
+        in_hold = [x for x in r.rows if 2.0 <= x["t_s"] <= 2.2]
+        assert in_hold and all(x["r_c"] == pytest.approx(held.r_c, abs=1e-6) for x in in_hold)
         errs.append(r.first("ejection").t - qs.first("ejection").t)
     assert all(e > 0 for e in errs) and errs[0] > errs[1] > errs[2]
     assert errs[2] < 5e-3

@@ -109,7 +109,8 @@ def test_map_from_a_sweep_file_writes_png_and_csv(tmp_path, capsys):
     )
     out = tmp_path / "out"
     assert cli_main(["sweep", str(p), "--out", str(out)]) == 0
-    assert "map: neo-hookean" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "map: 12 x 10 points per material" in printed and "neo-hookean" in printed
     rows = read_csv(out / "map.csv")
     assert len(rows) == 2 * 12 * 10
     nh = [r for r in rows if r["material"] == "neo-hookean" and r["outcome"] == "holds"]
@@ -134,3 +135,25 @@ def test_full_map_of_the_shipped_file():
     m = compute_map(sw.map)
     assert m.seconds["neo-hookean"] < 10.0
     assert m.marks["neo-hookean"]["T_release"] == pytest.approx(0.14182691568, rel=1e-8)
+
+
+def test_the_map_on_two_workers_equals_the_serial_map(monkeypatch):
+    import ctrt_sim.sweep.map as mapmod
+    from ctrt_sim.sweep.map import MapSpec
+
+    spec = MapSpec(
+        tuple(np.linspace(0.15, 0.6, 9)),
+        tuple(np.linspace(0.3, 1.2, 5)),
+        materials=(("neo-hookean", {}), ("gent", {"J_m": 30.0})),
+    )
+    serial = compute_map(spec)
+    monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)  # small map, pool anyway
+    par = compute_map(spec, workers=2)
+    assert par.workers == 2 and serial.workers == 1 and par.wall_s > 0
+    for label in serial.labels:
+        for k, v in serial.data[label].items():
+            w = par.data[label][k]
+            if v.dtype == object:
+                assert (v == w).all(), k
+            else:
+                assert np.array_equal(v, w, equal_nan=True), k  # the same numbers exactly
