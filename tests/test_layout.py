@@ -191,6 +191,18 @@ def test_every_public_function_and_class_has_a_docstring():
     assert not missing
 
 
+def test_public_functions_with_arguments_document_them():
+    """numpydoc: a public function of two or more arguments has a Parameters section."""
+    missing = [
+        n
+        for n, obj in _public_callables()
+        if inspect.isfunction(obj)
+        and len([p for p in inspect.signature(obj).parameters if p != "self"]) >= 2
+        and "Parameters\n" not in (obj.__doc__ or "")
+    ]
+    assert not missing
+
+
 @pytest.mark.parametrize("name", [n for n in ctrt_sim.__all__ if n[0].islower() and n[0] != "_"])
 def test_the_public_api_has_numpydoc_sections(name):
     doc = getattr(ctrt_sim, name).__doc__ or ""

@@ -29,7 +29,21 @@ STUDIES = 6
 
 
 def write_table(path: Path, rows: list[dict], info: dict) -> Path:
-    """A CSV of ``rows`` under a ``# key=value, ...`` line describing the machine."""
+    """A CSV of ``rows`` under a ``# key=value, ...`` line describing the machine.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    rows : list of dict
+        The table.
+    info : dict
+        The machine's description (the header line).
+
+    Returns
+    -------
+    Path
+    """
     keys = list(dict.fromkeys(k for r in rows for k in r))
     buf = io.StringIO()
     buf.write("# " + ", ".join(f"{k}={v}" for k, v in info.items()) + "\n")
@@ -46,7 +60,19 @@ def _num(v, unit):
 
 
 def goals_markdown(rows: list[dict], info: dict) -> str:
-    """The goal table as Markdown (for the README's Speed section)."""
+    """The goal table as Markdown (for the README's Speed section).
+
+    Parameters
+    ----------
+    rows : list of dict
+        From :func:`run_goals`.
+    info : dict
+        The machine's description.
+
+    Returns
+    -------
+    str
+    """
     head = ", ".join(f"{k} {v}" for k, v in info.items())
     out = [
         f"Measured {head}. Value: median over repeats; spread: smallest to largest repeat.",
@@ -67,7 +93,21 @@ def goals_markdown(rows: list[dict], info: dict) -> str:
 
 
 def run_goals(quick: bool, repeats: int, log=None) -> list[dict]:
-    """Every speed goal of :mod:`.goals`, side by side in this run."""
+    """Every speed goal of :mod:`.goals`, side by side in this run.
+
+    Parameters
+    ----------
+    quick : bool
+        Smaller cases.
+    repeats : int
+        Repeats of each timing.
+    log : callable, optional
+        Told what runs.
+
+    Returns
+    -------
+    list of dict
+    """
     log = log or (lambda s: None)
     heavy = 1 if quick else 2  # runs of seconds each: the GIF, the long push
     rows = []

@@ -75,7 +75,21 @@ def _clock(fn, inner=1):
 
 
 def paired(fa, fb, repeats, inner_a=1, inner_b=1):
-    """Interleaved timings of ``fa`` and ``fb`` after a warm-up: ``(a, b)`` lists (s/call)."""
+    """Interleaved timings of ``fa`` and ``fb`` after a warm-up: ``(a, b)`` lists (s/call).
+
+    Parameters
+    ----------
+    fa, fb : callable
+        The two things timed.
+    repeats : int
+        Interleaved repeats.
+    inner_a, inner_b : int
+        Calls per timing.
+
+    Returns
+    -------
+    tuple of list
+    """
     fa(), fb()
     a, b = [], []
     for _ in range(repeats):
@@ -125,7 +139,19 @@ def _keys(e):
 
 
 def goal_equilibrium(repeats: int, quick: bool) -> list[dict]:
-    """Against the paper's method; rtol 1e-3 against 1e-8; achieved errors."""
+    """Against the paper's method; rtol 1e-3 against 1e-8; achieved errors.
+
+    Parameters
+    ----------
+    repeats : int
+        Repeats of each timing.
+    quick : bool
+        Fewer repeats of the paper's method.
+
+    Returns
+    -------
+    list of dict
+    """
     rows = []
     for r_c, T, tag in STATES:
         T = 0.999 * T_max(r_c, rtol=1e-12) if T is None else T
@@ -253,7 +279,19 @@ def _ratios(a, b):
 
 
 def goal_steps(repeats: int, quick: bool) -> list[dict]:
-    """The classic push at 100 x the output steps (quick: 10 x)."""
+    """The classic push at 100 x the output steps (quick: 10 x).
+
+    Parameters
+    ----------
+    repeats : int
+        Repeats of each timing.
+    quick : bool
+        10 x instead of 100 x.
+
+    Returns
+    -------
+    list of dict
+    """
     big = 10 if quick else 100
     base, fine = _classic(), _classic(dt=_classic().dt / big)
     a, b = paired(lambda: simulate(fine), lambda: simulate(base), repeats)
@@ -272,7 +310,19 @@ def goal_steps(repeats: int, quick: bool) -> list[dict]:
 
 
 def goal_animation(repeats: int, quick: bool) -> list[dict]:
-    """The classic run written with its GIF against without (quick: at 4 frames/s)."""
+    """The classic run written with its GIF against without (quick: at 4 frames/s).
+
+    Parameters
+    ----------
+    repeats : int
+        Repeats of each timing.
+    quick : bool
+        At 4 frames/s.
+
+    Returns
+    -------
+    list of dict
+    """
     fps = 4 if quick else None
     plain, anim = _classic(), _classic(gif=True, fps=fps)
 

@@ -221,6 +221,17 @@ def paper_shooting(r_c, T_ext, r_m=1.2, rtol=1e-8, method="RK45"):
     (Brent on ``R(r_c) - 1``), the Euler-Lagrange equation integrated in ``r`` with
     ``method`` (any ``solve_ivp`` method), ``rtol`` and ``atol = 1e-3 rtol``.
     Returns ``{"r_h", "R_h", "mu_c", "nfev"}``.
+
+    Parameters
+    ----------
+    r_c, T_ext : float
+        The state.
+    r_m : float
+        The held edge.
+    rtol : float
+        solve_ivp's tolerance.
+    method : str
+        A solve_ivp method.
     """
     r_c, T_ext, r_m, rtol = _check(r_c, T_ext, r_m, rtol, "rtol")
     if method not in _IVP_METHODS:
@@ -258,6 +269,17 @@ def cvode_shooting(r_c, T_ext, r_m=1.2, rtol=1e-8, method="BDF"):
 
     ``method`` is ``"BDF"`` or ``"Adams"``; ``atol = 1e-3 rtol``; a fresh solver per
     integration. Returns ``{"r_h", "R_h", "mu_c", "nfev"}``.
+
+    Parameters
+    ----------
+    r_c, T_ext : float
+        The state.
+    r_m : float
+        The held edge.
+    rtol : float
+        CVODE's tolerance.
+    method : str
+        ``"BDF"`` or ``"Adams"``.
     """
     r_c, T_ext, r_m, rtol = _check(r_c, T_ext, r_m, rtol, "rtol")
     if method not in _CVODE_METHODS:
@@ -341,6 +363,15 @@ def solve_bvp_formulation(r_c, T_ext, r_m=1.2, tol=1e-8):
     slope crossing at ``r_h = (1 + r_c)/2`` (about 0.7 for the usual ``r_c``). ``tol`` is
     solve_bvp's residual tolerance (also used for the boundary conditions).
     Returns ``{"r_h", "R_h", "mu_c", "nfev"}``.
+
+    Parameters
+    ----------
+    r_c, T_ext : float
+        The state.
+    r_m : float
+        The held edge.
+    tol : float
+        solve_bvp's tolerance.
     """
     r_c, T_ext, r_m, tol = _check(r_c, T_ext, r_m, tol, "tol")
     from scipy.integrate import solve_bvp

@@ -64,6 +64,19 @@ def plot_work_precision(
     """Log-log work-precision plot (time against achieved error), one panel per state.
 
     Returns the path written.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file.
+    rows : list of dict
+        The study's rows.
+    title : str
+        The figure's title.
+    info : dict
+        The machine's description.
+    xlabel : str
+        The error axis label.
     """
     plt = _pyplot()
     states = list(dict.fromkeys(r["state"] for r in rows))
@@ -116,7 +129,19 @@ def _panel(ax, sub):
 
 
 def plot_stepping(path: Path, rows: list[dict]) -> Path:
-    """Event-time errors against ``push.dt`` and ``solver.rtol``; returns the path."""
+    """Event-time errors against ``push.dt`` and ``solver.rtol``; returns the path.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file.
+    rows : list of dict
+        The stepping study's rows.
+
+    Returns
+    -------
+    Path
+    """
     plt = _pyplot()
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 5.2))
     styles = {

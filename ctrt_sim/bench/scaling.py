@@ -30,6 +30,19 @@ def scaling_benchmark(
     against the first entry. Other work on the machine shows up as ``point_s`` growing with
     the number of workers (and in the load average). 10 to 20 s with the defaults on two
     cores.
+
+    Parameters
+    ----------
+    workers : sequence of int
+        The worker counts to compare.
+    n_points : int
+        Points of the sweep.
+    executor : str
+        ``local`` or ``dask``.
+    address : str, optional
+        The Dask scheduler.
+    base : str or Path, optional
+        The base scene (default: the shipped classic quarter).
     """
     base = Path(base) if base else scenario_path("classic_quarter")
     mus = [round(0.55 + 0.6 * i / max(n_points - 1, 1), 6) for i in range(n_points)]

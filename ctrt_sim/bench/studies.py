@@ -171,7 +171,19 @@ def _row(label, name, rt, err, t, note=""):
 
 
 def study_equilibrium(quick: bool, repeats: int) -> list[dict]:
-    """Rows: method, state, tolerance, error, median time (s)."""
+    """Rows: method, state, tolerance, error, median time (s).
+
+    Parameters
+    ----------
+    quick : bool
+        Fewer states and tolerances.
+    repeats : int
+        Repeats of each timing.
+
+    Returns
+    -------
+    list of dict
+    """
     rtols = RTOLS_QUICK if quick else RTOLS_FULL
     states = _states() if not quick else [_states()[0], _states()[2]]
     rows = []
@@ -205,7 +217,19 @@ def study_equilibrium(quick: bool, repeats: int) -> list[dict]:
 
 
 def study_integrators(quick: bool, repeats: int) -> list[dict]:
-    """The region-2 ODE (neo-Hookean, r_c = 0.3, q = 2) with each integrator."""
+    """The region-2 ODE (neo-Hookean, r_c = 0.3, q = 2) with each integrator.
+
+    Parameters
+    ----------
+    quick : bool
+        Fewer tolerances.
+    repeats : int
+        Repeats of each timing.
+
+    Returns
+    -------
+    list of dict
+    """
     import numpy as np
     from scipy.integrate import odeint, solve_ivp
 

@@ -60,6 +60,18 @@ def radial_tension(W1, l2):
 
     (``T_r = sigma_rr h`` with ``h = h0/(l1 l2)`` and ``sigma_rr = l1 W_1`` in units of G,
     over ``T0 = 4 G h0``; paper Eqs. 9, 23.) Floats or arrays.
+
+    Parameters
+    ----------
+    W1 : float or ndarray
+        The stress ``dW/dl1`` (units of G).
+    l2 : float or ndarray
+        The hoop stretch.
+
+    Returns
+    -------
+    float or ndarray
+        ``T_r`` in T0.
     """
     return W1 / (4.0 * l2)
 

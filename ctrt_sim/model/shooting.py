@@ -44,6 +44,19 @@ def region2_rates(W, a, b, N):
 
     From the autonomous system with ``s = -1`` divided by ``db/dt = -(a + b)``;
     floats or arrays.
+
+    Parameters
+    ----------
+    W : tuple
+        ``(W_1, W_2, W_11, W_12)`` at ``(a, b)``.
+    a, b : float or ndarray
+        Radial and hoop stretch.
+    N : float or ndarray
+        The radial stress ``W_1`` carried along.
+
+    Returns
+    -------
+    tuple
     """
     W1, W2, W11, W12 = W
     s = a + b
@@ -51,7 +64,19 @@ def region2_rates(W, a, b, N):
 
 
 def region3_rates(W, a, b):
-    """Region 3 in ``t = ln r``: ``(da/dt, db/dt)`` with ``W = (W_1, W_2, W_11, W_12)`` (s = +1)."""
+    """Region 3 in ``t = ln r``: ``(da/dt, db/dt)`` with ``W = (W_1, W_2, W_11, W_12)`` (s = +1).
+
+    Parameters
+    ----------
+    W : tuple
+        ``(W_1, W_2, W_11, W_12)`` at ``(a, b)``.
+    a, b : float or ndarray
+        Radial and hoop stretch.
+
+    Returns
+    -------
+    tuple
+    """
     W1, W2, W11, W12 = W
     return (W2 - W1 - W12 * (a - b)) / W11, a - b
 
@@ -90,7 +115,24 @@ def _rhs3(mat):
 
 
 def hole_state(mat, q: float) -> float:
-    """Radial stretch at the hole for hoop stretch ``q`` (zero radial tension)."""
+    """Radial stretch at the hole for hoop stretch ``q`` (zero radial tension).
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet's material.
+    q : float
+        ``R_h / r_h``.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    FoldLostError
+        No tension-free radial stretch exists there.
+    """
     a = mat.l1_free(q)
     if not (a > 0.0 and math.isfinite(a)):
         raise FoldLostError(f"no tension-free radial stretch at the hole for R_h/r_h = {q:.6g}")
@@ -103,6 +145,19 @@ def region2(mat, q: float, r_c: float, rtol: float, n_eval: int = 0):
     Returns ``(a_c, tau_c, N_c, sol)``: radial stretch and ``W_1`` just under the
     coin edge, ``tau_c = ln(r_h / r_c)``; ``sol.ys`` holds ``(a, tau, N)`` at
     ``n_eval`` points evenly spaced in ``b`` when asked.
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet's material.
+    q : float
+        Hoop stretch at the hole, ``R_h / r_h``.
+    r_c : float
+        Material radius on the coin's edge.
+    rtol : float
+        Integrator tolerance.
+    n_eval : int
+        Output points (0: the end only).
     """
     b_end = 1.0 / r_c
     a0 = hole_state(mat, q)
@@ -126,6 +181,19 @@ def region3(mat, q: float, t_end: float, rtol: float, n_eval: int = 0):
 
     Returns ``(a_m, b_m, sol)``; ``sol.ys`` holds ``(a, b)`` at ``n_eval`` points
     evenly spaced in ``t`` when asked.
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet's material.
+    q : float
+        Hoop stretch at the hole.
+    t_end : float
+        ``ln(r_m / r_h)``.
+    rtol : float
+        Integrator tolerance.
+    n_eval : int
+        Output points (0: the end only).
     """
     a0 = hole_state(mat, q)
     t_eval = [t_end * i / (n_eval - 1) for i in range(n_eval)] if n_eval else None
@@ -144,7 +212,24 @@ def region3(mat, q: float, t_end: float, rtol: float, n_eval: int = 0):
 
 
 def T_ext_of(mat, q: float, r_c: float, r_m: float, rtol: float):
-    """Edge tension of the state with hole stretch ``q``; returns ``(T_ext, r_h, N_c)``."""
+    """Edge tension of the state with hole stretch ``q``; returns ``(T_ext, r_h, N_c)``.
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet's material.
+    q : float
+        Hoop stretch at the hole.
+    r_c, r_m : float
+        Material radii of the coin's edge and of the held edge.
+    rtol : float
+        Integrator tolerance.
+
+    Raises
+    ------
+    NoEquilibriumError
+        The hole lies beyond the rim.
+    """
     a_c, tau_c, N_c, _ = region2(mat, q, r_c, rtol)
     r_h = r_c * math.exp(tau_c)
     if r_h >= r_m:
@@ -164,6 +249,15 @@ def region2_batch(mat, q, L, rtol):
     Integrated on ``s`` in ``[0, 1]`` with ``ln b = ln q + s ln(L/q)`` (``b`` spans
     up to a factor ``1/r_c``). Returns ``(tau_c, N_c)``: ``ln(r_h/r_c)`` and ``W_1``
     under the coin edge, ``nan`` where no fold exists.
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet's material.
+    q, L : ndarray
+        Hoop stretches at the hole and ``1/r_c``, per element.
+    rtol : float
+        Integrator tolerance.
     """
     import numpy as np
 
@@ -189,7 +283,17 @@ def region2_batch(mat, q, L, rtol):
 
 def region3_batch(mat, q, t_end, rtol):
     """Region 3 for arrays of ``q`` over ``t_end = ln(r_m/r_h)``; returns ``(a_m, b_m)``
-    at the rim (``t = s t_end``, ``s`` in ``[0, 1]``)."""
+    at the rim (``t = s t_end``, ``s`` in ``[0, 1]``).
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet's material.
+    q, t_end : ndarray
+        Hoop stretches at the hole and ``ln(r_m/r_h)``, per element.
+    rtol : float
+        Integrator tolerance.
+    """
     derivs = mat.derivs
 
     def f(s, y, p):

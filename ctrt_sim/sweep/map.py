@@ -1,15 +1,7 @@
 """The "will the trick work?" map: over ``(r_c, mu_s)``, for each material, whether the
 pocket can hold the coin at rest and, where it can, the edge tension that releases it.
 
-Requested by a ``[map]`` table in a sweep file (see :mod:`ctrt_sim.sweep.spec`)::
-
-    [map]
-    r_c = { from = 0.1, to = 0.7, num = 100 }    # or a list of values
-    mu_s = { from = 0.2, to = 1.4, num = 100 }
-    materials = ["hookean", "neo-hookean", { model = "mooney-rivlin", C01_over_C10 = 0.1 },
-                 { model = "gent", J_m = 30 }]  # default: these four
-    r_m = 1.2      # material radius of the held edge (default 1.2)
-    rtol = 1e-8    # solver tolerance (default 1e-8)
+Requested by a ``[map]`` table in a sweep file (its grammar: :mod:`ctrt_sim.sweep.map_spec`).
 
 Every point is solved with the vectorised :func:`ctrt_sim.model.batch.release_tension_batch`
 (region 2 alone decides ``mu_c``), not one scene run per point. A point is one of
@@ -39,26 +31,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .._checks import RTOL_RANGE, fmt
 from ..errors import CtrtError, NoEquilibriumError, SolverError
 from ..model import capstan
 from ..model.batch import release_tension_batch, rim_radius_batch
 from ..model.equilibrium import release_state, rest_friction
-from ..model.materials import MATERIALS, get_material
-from ..sim._schema import MODEL_PARAMS
-from ._values import range_values
+from ..model.materials import get_material
+from .map_spec import DEFAULT_MATERIALS, MapSpec, material_label  # noqa: F401 (re-exported)
 
 PAPER_RC_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
 PAPER_MU_LATEX_AL = 1.1  # ... "latex on aluminum ... as high as 1.1" (paper ref. 16)
 
-DEFAULT_MATERIALS = (
-    ("hookean", {}),
-    ("neo-hookean", {}),
-    ("mooney-rivlin", {"C01_over_C10": 0.1}),
-    ("gent", {"J_m": 30.0}),
-)
-MAP_KEYS = ("r_c", "mu_s", "materials", "r_m", "rtol", "mark")
-MAX_MAP_POINTS = 1_000_000
 PARALLEL_MIN_POINTS = 40_000  # below this a process pool costs more than it saves (~0.5 s)
 OUTCOMES = ("holds", "cannot_hold", "beyond_limit", "not_realizable", "failed")
 MAP_COLUMNS = [
@@ -76,24 +58,6 @@ MAP_COLUMNS = [
 ]
 
 
-@dataclass(frozen=True)
-class MapSpec:
-    """A validated ``[map]`` table (plus the sweep's ``[units]``, if any)."""
-
-    r_c: tuple[float, ...]
-    mu_s: tuple[float, ...]
-    materials: tuple[tuple[str, dict], ...] = DEFAULT_MATERIALS
-    r_m: float = 1.2
-    rtol: float = 1e-8
-    units: dict | None = None
-    mark: tuple[float, float] | None = None  # (r_c, mu_s) to star and quote on every panel
-
-    @property
-    def T0_N_per_m(self) -> float | None:
-        u = self.units
-        return None if not u else capstan.T0_N_per_m(u["shear_modulus_MPa"], u["thickness_mm"])
-
-
 @dataclass
 class MapResult:
     """Arrays of shape ``(len(mu_s), len(r_c))`` per material label."""
@@ -105,147 +69,6 @@ class MapResult:
     marks: dict[str, dict] = field(default_factory=dict)  # values at spec.mark
     wall_s: float = 0.0
     workers: int = 1
-
-
-def material_label(model: str, params: dict) -> str:
-    """How a material is named in the map (``repr`` of the material object)."""
-    return repr(get_material(model, **params))
-
-
-# ----------------------------------------------------------------------------- parsing
-
-
-def parse_values(where: str, spec, errs: list, *, positive=False, lo=None, hi=None):
-    """A list of numbers, or ``{from, to, num[, scale]}``; appends problems to ``errs``."""
-    vals = range_values(where, spec, errs) if isinstance(spec, dict) else spec
-    if vals is None:
-        return None
-    if not isinstance(vals, list) or not vals:
-        errs.append(f"{where} = {fmt(spec)}: must be a non-empty list or {{ from, to, num }}")
-        return None
-    out = []
-    for v in vals:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            errs.append(f"{where} = {fmt(spec)}: every value must be a finite number")
-            return None
-        if (lo is not None and v <= lo) or (hi is not None and v >= hi) or (positive and v < 0):
-            rng = f"in ({lo:g}, {hi:g})" if hi is not None else ">= 0"
-            errs.append(f"{where}: value {v!r} must be {rng}")
-            return None
-        out.append(float(v))
-    if len(set(out)) != len(out):
-        errs.append(f"{where}: repeats a value")
-        return None
-    return tuple(sorted(out))
-
-
-def parse_map(table, errs: list, units: dict | None) -> MapSpec | None:
-    """Validate the ``[map]`` table; problems go to ``errs`` as ``map.key ...`` lines."""
-    import difflib
-
-    if not isinstance(table, dict):
-        errs.append(f"map = {fmt(table)}: must be a table [map]")
-        return None
-    n0 = len(errs)
-    for k in table:
-        if k not in MAP_KEYS:
-            m = difflib.get_close_matches(k, MAP_KEYS, n=1, cutoff=0.6)
-            hint = f" (did you mean '{m[0]}'?)" if m else ""
-            errs.append(f"map.{k}: unknown key{hint}; allowed: {', '.join(MAP_KEYS)}")
-    rc = mu = None
-    for k in ("r_c", "mu_s"):
-        if k not in table:
-            errs.append(f"map.{k}: missing (e.g. {k} = {{ from = 0.2, to = 0.5, num = 100 }})")
-    if "r_c" in table:
-        rc = parse_values("map.r_c", table["r_c"], errs, lo=0.0, hi=1.0)
-    if "mu_s" in table:
-        mu = parse_values("map.mu_s", table["mu_s"], errs, positive=True)
-    mats = DEFAULT_MATERIALS
-    if "materials" in table:
-        mats = _parse_materials(table["materials"], errs)
-    r_m = table.get("r_m", 1.2)
-    rc_max = max(rc) if rc else 0.0
-    if isinstance(r_m, bool) or not isinstance(r_m, (int, float)) or not math.isfinite(r_m):
-        errs.append(f"map.r_m = {fmt(r_m)}: must be a finite number (coin radii)")
-    elif not r_m > rc_max:
-        errs.append(f"map.r_m = {fmt(r_m)}: must be > the largest r_c = {rc_max:g}")
-    rtol = table.get("rtol", 1e-8)
-    lo, hi = RTOL_RANGE
-    if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not lo <= rtol <= hi:
-        errs.append(f"map.rtol = {fmt(rtol)}: must be a number in [{lo:g}, {hi:g}]")
-    if rc and mu and len(rc) * len(mu) * max(1, len(mats or ())) > MAX_MAP_POINTS:
-        errs.append(
-            f"map: {len(rc)} x {len(mu)} x {len(mats or ())} points; at most {MAX_MAP_POINTS}"
-        )
-    mark = table.get("mark")
-    if mark is not None:
-        ok = (
-            isinstance(mark, list)
-            and len(mark) == 2
-            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in mark)
-            and 0 < mark[0] < 1
-            and mark[1] >= 0
-        )
-        if not ok:
-            errs.append(f"map.mark = {fmt(mark)}: must be [r_c, mu_s] with 0 < r_c < 1")
-        else:
-            mark = (float(mark[0]), float(mark[1]))
-    if len(errs) > n0:
-        return None
-    return MapSpec(rc, mu, mats, float(r_m), float(rtol), units, mark)
-
-
-def _parse_materials(v, errs):
-    import difflib
-
-    if not isinstance(v, list) or not v:
-        errs.append(
-            f"map.materials = {fmt(v)}: must be a non-empty list of names or "
-            '{ model = "gent", J_m = 30 } tables'
-        )
-        return None
-    out = []
-    for i, m in enumerate(v):
-        where = f"map.materials[{i}]"
-        if isinstance(m, str):
-            model, params = m, {}
-        elif isinstance(m, dict):
-            model = m.get("model")
-            params = {k: x for k, x in m.items() if k != "model"}
-            if not isinstance(model, str):
-                errs.append(f"{where} = {fmt(m)}: needs model = one of {', '.join(MATERIALS)}")
-                continue
-        else:
-            errs.append(f"{where} = {fmt(m)}: must be a material name or a table")
-            continue
-        if model not in MATERIALS:
-            s = difflib.get_close_matches(model, list(MATERIALS), n=1, cutoff=0.6)
-            hint = f" (did you mean '{s[0]}'?)" if s else ""
-            errs.append(f"{where} = {model!r}: must be one of {', '.join(MATERIALS)}{hint}")
-            continue
-        for k, x in params.items():
-            if k not in MODEL_PARAMS.get(model, ()):
-                allowed = ", ".join(MODEL_PARAMS.get(model, ())) or "none"
-                errs.append(f"{where}.{k}: not a parameter of {model!r} (allowed: {allowed})")
-                break
-            if isinstance(x, bool) or not isinstance(x, (int, float)):
-                errs.append(f"{where}.{k} = {fmt(x)}: must be a number")
-                break
-        else:
-            try:
-                get_material(model, **params)
-            except CtrtError as e:
-                errs.append(f"{where}: {e}")
-                continue
-            if model == "mooney-rivlin" and not params:
-                params = {"C01_over_C10": 0.1}
-            if model == "gent" and not params:
-                params = {"J_m": 30.0}
-            out.append((model, {k: float(x) for k, x in params.items()}))
-    labels = [material_label(*m) for m in out]
-    if len(set(labels)) != len(labels):
-        errs.append("map.materials: lists the same material twice")
-    return tuple(out)
 
 
 # ----------------------------------------------------------------------------- solving
@@ -299,6 +122,17 @@ def release_map(r_c, mu_s, *, material="neo-hookean", r_m: float = 1.2, rtol: fl
     Returns a dict of ``(len(mu_s), len(r_c))`` arrays: ``r_c, mu_s, T_release`` (T0, nan
     unless ``outcome == "holds"``), ``mu_rest`` (``mu_c`` at rest), ``r_h, R_h, R_rim``
     (coin radii, at release) and ``outcome`` (strings, see :data:`OUTCOMES`).
+
+    Parameters
+    ----------
+    r_c, mu_s : array_like
+        The grid's columns and rows.
+    material, r_m, rtol
+        As for :func:`ctrt_sim.equilibrium`.
+
+    Returns
+    -------
+    dict of ndarray
     """
     mat = get_material(material)
     R, M = np.meshgrid(np.asarray(r_c, float), np.asarray(mu_s, float))
@@ -438,7 +272,15 @@ def _cell(v) -> str:
 
 
 def write_map_csv(res: MapResult, path: Path) -> None:
-    """One row per (material, r_c, mu_s); empty cells where a quantity is undefined."""
+    """One row per (material, r_c, mu_s); empty cells where a quantity is undefined.
+
+    Parameters
+    ----------
+    res : MapResult
+        The computed map.
+    path : str or Path
+        The CSV file.
+    """
     import csv
 
     keys = [{"T_release_T0": "T_release"}.get(c, c) for c in MAP_COLUMNS[1:]]

@@ -38,7 +38,20 @@ class SweepRun:
 
 
 def run_point(scene_dict: dict, source: str) -> dict:
-    """Validate and simulate one point; never raises. Returns the result columns."""
+    """Validate and simulate one point; never raises. Returns the result columns.
+
+    Parameters
+    ----------
+    scene_dict : dict
+        The point's scene.
+    source : str
+        Named in messages.
+
+    Returns
+    -------
+    dict
+        The result columns of :data:`RESULT_COLUMNS`.
+    """
     t0 = time.perf_counter()
     row = dict.fromkeys(RESULT_COLUMNS)
     try:

@@ -93,7 +93,7 @@ from ..model.materials import MATERIALS
 from ..sim._schema import MODEL_PARAMS, SCHEMA, Problems, check_kind, check_value, read_toml
 from ..sim.scene import scene_from_dict
 from ._values import MAX_VALUES, range_values
-from .map import parse_map
+from .map_spec import parse_map
 
 SWEEP_CSV = "sweep.csv"
 SWEEP_PNG = "sweep.png"
