@@ -30,6 +30,7 @@ import time
 from .._resources import scenario_path
 from ..model import _dop853, _general
 from ..model.equilibrium import T_max, equilibrium
+from ..output.render import make_plan
 from ..output.writers import write_run
 from ..sim._schema import read_toml
 from ..sim.scene import scene_from_dict
@@ -42,6 +43,7 @@ LOOSE_TARGET = 0.5  # rtol 1e-3 costs at most this fraction of rtol 1e-8
 SOLVE_TARGET = 2.5  # `ctrt-sim solve` costs at most this many bare numpy imports
 STEPS_TARGET = 8.0  # 100 x the output steps cost at most this many times the time
 MAP_TARGET_S = 15.0  # the 300 x 300 x 4 map, seconds
+GIF_TARGET = 4.0  # a run with its GIF costs at most this many times the run without
 MATCH_RTOLS = (1e-8, 1e-9, 1e-10, 1e-11)  # the paper's method, tightened to match accuracy
 
 
@@ -334,10 +336,24 @@ def goal_animation(repeats: int, quick: bool) -> list[dict]:
         return fn
 
     a, b = paired(run(anim), run(plain), repeats)
+    fps = fps or anim.output.fps
+    frames = len(make_plan(simulate(anim), fps).frames)
     return [
-        _row("5 animation", "run with GIF", a, "s", note=f"fps {fps or 'as the scene'}"),
+        _row("5 animation", "run with GIF", a, "s", note=f"{frames} frames at {fps} fps"),
         _row("5 animation", "run without animation", b, "s"),
-        _row("5 animation", "with / without", _ratios(a, b), "x"),
+        _row(
+            "5 animation",
+            "drawing and encoding alone, per frame",
+            [(x - y) / frames for x, y in zip(a, b, strict=True)],
+            "s",
+        ),
+        _row(
+            "5 animation",
+            "with / without",
+            _ratios(a, b),
+            "x",
+            GIF_TARGET if not quick else None,
+        ),
     ]
 
 

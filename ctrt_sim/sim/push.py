@@ -10,6 +10,7 @@ index at a time.
 from __future__ import annotations
 
 import bisect
+import functools
 from dataclasses import dataclass
 
 
@@ -74,9 +75,12 @@ class Push:
         """Largest edge tension of the push (T0)."""
         return max(max(s.T_start, s.T_end) for s in self.segments)
 
+    @functools.cached_property
+    def _ends(self) -> tuple[float, ...]:
+        return tuple(s.t1 for s in self.segments)
+
     def _index(self, t: float) -> int:
-        ends = [s.t1 for s in self.segments]
-        return min(bisect.bisect_left(ends, t), len(self.segments) - 1)
+        return min(bisect.bisect_left(self._ends, t), len(self.segments) - 1)
 
     def T_ext(self, t: float) -> float:
         """Edge tension (T0 units) at time ``t`` (s)."""
