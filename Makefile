@@ -64,12 +64,13 @@ showcase-gif: $(VENV)/.installed
 	mkdir -p $(SHOWCASE)
 	cp $(SHOWTMP)/run/release.gif $(SHOWCASE)/classic_release.gif
 
+# The full bench (about 3 min, the machine otherwise idle): README's Speed numbers come from
+# the same run, in outputs/bench/goals.md and the CSV tables.
 showcase-bench: $(VENV)/.installed
-	rm -rf $(SHOWTMP)/bench
-	$(BIN)/ctrt-sim bench --quick --out $(SHOWTMP)/bench
+	$(BIN)/ctrt-sim bench --out outputs/bench
 	mkdir -p $(SHOWCASE)
-	cp $(SHOWTMP)/bench/equilibrium.png $(SHOWCASE)/bench_equilibrium.png
-	cp $(SHOWTMP)/bench/stepping.png $(SHOWCASE)/bench_stepping.png
+	cp outputs/bench/equilibrium.png $(SHOWCASE)/bench_equilibrium.png
+	cp outputs/bench/stepping.png $(SHOWCASE)/bench_stepping.png
 
 clean:
 	rm -rf $(VENV) outputs/demo outputs/figures outputs/bench $(SHOWTMP)
