@@ -10,15 +10,8 @@ import re
 
 from ._resources import shipped_files
 from .sim._schema import kind_of, read_toml
+from .sim.result import EVENT_WORDS
 
-EVENT_WORDS = {
-    "slip_start": "slip starts",
-    "restick": "re-sticks",
-    "ejection": "coin ejected",
-    "back_slip": "back-slip",
-    "creep_start": "creep starts",
-    "creep_end": "creep ends",
-}
 _SENTENCE_END = re.compile(r"(?<!Sect)(?<!Figs)(?<!Fig)(?<!Eqs)(?<!Eq)(?<!e\.g)\.\s+(?=[A-Z(])")
 MAX_LISTED = 12  # events listed one by one; beyond, the first and last few and the counts
 STOPS = {

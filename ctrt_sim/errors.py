@@ -65,6 +65,16 @@ class CannotHoldError(NoEquilibriumError):
         self.mu_rest = mu_rest
         self.mu_s = mu_s
 
+    @classmethod
+    def at_rest(cls, mu_rest: float, mu_s: float) -> CannotHoldError:
+        """The error for a pocket that needs ``mu_rest > mu_s`` at ``T_ext = 0``."""
+        return cls(
+            f"mu_s = {mu_s:g}: the pocket cannot hold even at rest (mu_c = {mu_rest:.6g})",
+            mu_rest=mu_rest,
+            mu_s=mu_s,
+            key="mu_s",
+        )
+
 
 class NotRealizableError(NoEquilibriumError):
     """The model has a state there, but it is not physically realizable."""

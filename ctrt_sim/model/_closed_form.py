@@ -87,12 +87,7 @@ class ClosedForm:
         r_h0 = self.check_rim(mat, r_c, r_m, rtol)
         mu0 = hk.mu_c(r_c, r_h0)
         if mu0 > mu_s:
-            raise CannotHoldError(
-                f"mu_s = {mu_s:g}: the pocket cannot hold even at rest (mu_c = {mu0:.6g})",
-                mu_rest=mu0,
-                mu_s=mu_s,
-                key="mu_s",
-            )
+            raise CannotHoldError.at_rest(mu0, mu_s)
         if mu0 == mu_s:
             return self.state(mat, r_c, r_h0, r_m, 0.0, rtol)
         # mu_c ~ -ln(r_h - r_c)/pi near the corner: solve in u = ln(r_h - r_c)

@@ -229,12 +229,7 @@ class Shooting:
         u_hi = math.log(L - 1.0)
         mu0 = mu_of(u_hi)
         if mu0 > mu_s:
-            raise CannotHoldError(
-                f"mu_s = {mu_s:g}: the pocket cannot hold even at rest (mu_c = {mu0:.6g})",
-                mu_rest=mu0,
-                mu_s=mu_s,
-                key="mu_s",
-            )
+            raise CannotHoldError.at_rest(mu0, mu_s)
         if mu0 == mu_s:
             return self.state(mat, r_c, 1.0, r_m, rtol, T_ext=0.0, pre=last[u_hi])
         u_lo = u_hi - 5.0

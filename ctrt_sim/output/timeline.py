@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..sim.result import EVENT_WORDS
 from ._mpl import caption, figure
 
 EVENT_COLOR = {
@@ -69,14 +70,6 @@ def _series(aT, ar, am, d):
     am.set(ylim=(0, 2.2 * d["mu_s"]), ylabel=r"$\mu_c$ (critical friction)", xlabel=r"$t$ (s)")
 
 
-EVENT_WORDS = {
-    "slip_start": "slip starts",
-    "restick": "re-sticks",
-    "ejection": "coin ejected",
-    "back_slip": "back-slip",
-    "creep_start": "creep starts",
-    "creep_end": "creep ends",
-}
 MAX_EVENTS_LISTED = 14
 
 

@@ -14,7 +14,15 @@ from .scene import Scene
 
 COLUMNS = ["t_s", "step", "T_ext_T0", "r_c", "r_h", "R_h", "mu_c", "phase"]
 UNIT_COLUMNS = ["T_ext_N_per_m", "edge_force_N"]
-EVENT_KINDS = ("slip_start", "restick", "ejection", "back_slip", "creep_start", "creep_end")
+EVENT_WORDS = {  # every event kind, and how reports and figures say it
+    "slip_start": "slip starts",
+    "restick": "re-sticks",
+    "ejection": "coin ejected",
+    "back_slip": "back-slip",
+    "creep_start": "creep starts",
+    "creep_end": "creep ends",
+}
+EVENT_KINDS = tuple(EVENT_WORDS)
 PHASES = ("stick", "slip", "creep", "ejected")
 
 
