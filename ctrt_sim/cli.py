@@ -22,9 +22,13 @@ from .errors import CtrtError, SceneError
 
 
 def _resolve(name: str) -> Path:
-    """A file path, or the name of a shipped scene or sweep (with or without .toml)."""
+    """A file path, or the name of a shipped scene or sweep (with or without .toml).
+
+    A file of that name wins; a folder of that name (an earlier run's output, say)
+    does not hide the shipped file.
+    """
     p = Path(name)
-    if p.exists() or p.suffix == ".toml" and p.parent != Path("."):
+    if p.is_file() or p.suffix == ".toml" and p.parent != Path("."):
         return p
     from ._resources import scenario_path
 

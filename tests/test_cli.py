@@ -254,6 +254,17 @@ def test_run_a_shipped_scene_by_name_from_anywhere(tmp_path, capsys, monkeypatch
     assert (tmp_path / "outputs" / "no_kinetic_drop" / "summary.json").exists()
 
 
+def test_a_folder_named_like_a_shipped_scene_does_not_hide_it(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "below_release").mkdir()  # e.g. an earlier `--out below_release`
+    code, so, _ = run_cli(["run", "below_release", "--out", "below_release"], capsys)
+    assert code == 0 and "no slip" in so
+    assert (tmp_path / "below_release" / "summary.json").exists()
+    (tmp_path / "not_shipped").mkdir()
+    code, _, se = run_cli(["run", "not_shipped"], capsys)
+    assert code == 2 and "not_shipped: is a folder, not a scene file" in se
+
+
 def test_run_help_names_the_default_output_folder(capsys):
     with pytest.raises(SystemExit):
         main(["run", "--help"])
