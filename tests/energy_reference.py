@@ -7,7 +7,7 @@ values *and* the hole radius, so the boundary conditions at the hole
 (``W_1 = 0`` on both sides) and at the rim (``T_r = T_ext``) are never imposed:
 they come out as natural conditions of the minimisation.
 
-Units and conventions (DESIGN.md 1-2): lengths in coin radii; ``r`` is the radius of
+Units and conventions (README, "Conventions"): lengths in coin radii; ``r`` is the radius of
 a material point in the flat sheet, ``R(r)`` its deformed radius; stretches
 ``l1 = |R'|``, ``l2 = R/r``; the neo-Hookean energy density in units of the shear
 modulus G is

@@ -74,7 +74,7 @@ def test_reference_satisfies_unimposed_conditions(r_c, T_ext):
     # T_bottom from the slope and from the discrete reaction dPi/dR(r_c) agree
     assert s.mu_c_flux == pytest.approx(s.mu_c, rel=1e-9)
     assert s.min_hessian_eig > 0.0  # a strict local minimum, not just a stationary point
-    assert s.T_top == pytest.approx(0.25 * (1 - r_c**6), rel=1e-14)  # DESIGN.md 3
+    assert s.T_top == pytest.approx(0.25 * (1 - r_c**6), rel=1e-14)  # T_top in closed form
     if T_ext == 0.0:  # region 3 unloaded: undeformed, R_h = r_h
         assert s.R_h == pytest.approx(s.r_h, rel=1e-12)
 
