@@ -7,7 +7,6 @@ package is layered, each layer importing only from those before it:
 plots); the wings ``figures``, ``sweep`` and ``bench``; and ``cli``.
 """
 
-from . import simulate as _simulate_module  # noqa: F401 (the old path ctrt_sim.simulate)
 from ._version import __version__
 from .errors import (
     BeyondLimitError,
