@@ -10,18 +10,10 @@ import re
 
 from ._resources import shipped_files
 from .sim._schema import kind_of, read_toml
-from .sim.result import EVENT_WORDS
+from .sim.kinds import EventKind, StopReason
 
 _SENTENCE_END = re.compile(r"(?<!Sect)(?<!Figs)(?<!Fig)(?<!Eqs)(?<!Eq)(?<!e\.g)\.\s+(?=[A-Z(])")
 MAX_LISTED = 12  # events listed one by one; beyond, the first and last few and the counts
-STOPS = {
-    "ejection": "the coin was ejected",
-    "end of push": "end of the push (the coin is held)",
-    "end of push (creeping)": "end of the push (the rubber is still creeping)",
-    "end of push (still slipping)": "end of the push (the rubber is still slipping)",
-    "error": "a solve failed",
-    "not realizable": "the model's limit was reached",
-}
 
 
 def plural(n: int, word: str) -> str:
@@ -32,7 +24,7 @@ def plural(n: int, word: str) -> str:
 def event_line(e) -> str:
     """One event: time, what happened, the tension and ``r_c``, and why."""
     return (
-        f"  t = {e.t:8.4f} s  {EVENT_WORDS.get(e.kind, e.kind):13s} "
+        f"  t = {e.t:8.4f} s  {e.kind.words:13s} "
         f"T_ext = {e.T_ext:.5f} T0  r_c = {e.r_c:.5f}  ({e.note})"
     )
 
@@ -50,15 +42,13 @@ def run_report(res) -> list[str]:
         lines += [event_line(e) for e in ev]
     else:
         k = MAX_LISTED // 2
-        counts = ", ".join(
-            f"{n} {EVENT_WORDS.get(kind, kind)}" for kind in EVENT_WORDS if (n := res.count(kind))
-        )
+        counts = ", ".join(f"{n} {kind.words}" for kind in EventKind if (n := res.count(kind)))
         lines += [event_line(e) for e in ev[:k]]
         lines.append(f"  ... {len(ev) - 2 * k} more ({counts} in all) ...")
         lines += [event_line(e) for e in ev[-k:]]
     if not ev:
         lines.append("  no slip: the pocket held the coin throughout")
-    lines.append(f"  stopped: {STOPS.get(res.stop_reason, res.stop_reason)}")
+    lines.append(f"  stopped: {StopReason(res.stop_reason).words}")
     return lines
 
 

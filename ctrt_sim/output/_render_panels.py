@@ -10,16 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..sim.kinds import Phase
 from ._render_text import slip_label
 
-EVENT_STYLE = {
-    "slip_start": ("slip", "v", "tab:red"),
-    "back_slip": ("back-slip", "v", "tab:brown"),
-    "creep_start": ("creep", ">", "tab:orange"),
-    "creep_end": ("creep ends", "<", "tab:orange"),
-    "restick": ("re-stick", "^", "tab:green"),
-    "ejection": ("ejection", "X", "k"),
-}
 MU_CAP = 6.0
 
 
@@ -46,7 +39,7 @@ class Panels:
         rows = res.rows
         self.t, self.T, self.mu = _col(rows, "t_s"), _col(rows, "T_ext_T0"), _col(rows, "mu_c")
         ph = np.array([r["phase"] for r in rows])
-        self.stick, self.slip, self.creep = ph == "stick", ph == "slip", ph == "creep"
+        self.stick, self.slip, self.creep = ph == Phase.STICK, ph == Phase.SLIP, ph == Phase.CREEP
         fin = self.mu[np.isfinite(self.mu)]
         self.mu_top = max(1.5, 2.0 * sc.mu_s, min(1.08 * float(fin.max(initial=0)), MU_CAP))
         self.axT, self.axm = fig.add_axes(rects[0]), fig.add_axes(rects[1])
@@ -75,9 +68,9 @@ class Panels:
     def _mu_panel(self, sc, ph):
         ax = self.axm
         kw = dict(ls="none", marker=".", ms=4, animated=True)
-        (self.mu_st,) = ax.plot([], [], color="tab:green", label="stuck", **kw)
-        (self.mu_sl,) = ax.plot([], [], color="tab:purple", label=slip_label(self.res), **kw)
-        (self.mu_cr,) = ax.plot([], [], color="tab:orange", label="creep", **kw)
+        (self.mu_st,) = ax.plot([], [], color=Phase.STICK.color, label=Phase.STICK.label, **kw)
+        (self.mu_sl,) = ax.plot([], [], color=Phase.SLIP.color, label=slip_label(self.res), **kw)
+        (self.mu_cr,) = ax.plot([], [], color=Phase.CREEP.color, label=Phase.CREEP.label, **kw)
         (self.dotm,) = ax.plot([], [], "o", color="k", ms=6, animated=True)
         ax.axhline(sc.mu_s, color="tab:red", ls="--", lw=1.2)
         tr = ax.get_yaxis_transform()
@@ -93,8 +86,8 @@ class Panels:
         ax.set(xlim=(0, self.t_span), ylim=(0, self.mu_top), xlabel="time t (s)")
         ax.set_ylabel("friction needed μ_c")
         ax.set_title("holds while μ_c ≤ μ_s", fontsize=10, pad=9)
-        shown = [self.mu_st] + [self.mu_sl] * bool((ph == "slip").any())
-        shown += [self.mu_cr] * bool((ph == "creep").any())
+        shown = [self.mu_st] + [self.mu_sl] * bool((ph == Phase.SLIP).any())
+        shown += [self.mu_cr] * bool((ph == Phase.CREEP).any())
         loc = self._free_corner([a.get_label() for a in shown])
         ax.legend(handles=shown, loc=loc, fontsize=9, frameon=False)
         self.curm = ax.axvline(0, color="k", lw=0.8, animated=True)
@@ -123,10 +116,12 @@ class Panels:
         evs = self.res.events
         self.ev_marks, self.ev_lines, self.ev_labels = [], [], []
         for ev in evs:
-            name, m, c = EVENT_STYLE.get(ev.kind, (ev.kind, "o", "k"))
-            (p,) = self.axT.plot([ev.t], [ev.T_ext], m, color=c, ms=8, mec="w", animated=True)
+            k = ev.kind  # an EventKind: its marker and colour
+            (p,) = self.axT.plot(
+                [ev.t], [ev.T_ext], k.marker, color=k.color, ms=8, mec="w", animated=True
+            )
             (ln,) = self.axm.plot(
-                [ev.t, ev.t], [0, self.mu_top], color=c, lw=1, ls=":", animated=True
+                [ev.t, ev.t], [0, self.mu_top], color=k.color, lw=1, ls=":", animated=True
             )
             self.ev_marks.append(p)
             self.ev_lines.append(ln)
@@ -180,5 +175,5 @@ class Panels:
             self.ev_lines[k].set_visible(on)
         evs = self.res.events
         for g, lab in zip(self.groups, self.ev_labels, strict=True):
-            names = [EVENT_STYLE.get(evs[k].kind, (evs[k].kind,))[0] for k in g if seen[k]]
+            names = [evs[k].kind.label for k in g if seen[k]]
             lab.set_text(" + ".join(dict.fromkeys(names)))

@@ -21,6 +21,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from ..sim.kinds import EventKind, Phase
+
 MAX_STICK_FRAMES = 150
 MAX_CASCADE_FRAMES = 48
 SLIP_WALL_S = 1.2  # a short timed slip is slowed down to last at least this long (s)
@@ -28,6 +30,7 @@ FALL_WALL_S = 0.6  # the fall is slowed down to last about this long (s)
 N_FALL = 14  # frames of an illustrated fall (no [units])
 START_HOLD_MS = 700.0
 END_HOLD_MS = 2000.0
+SLIDES = (EventKind.SLIP_START, EventKind.BACK_SLIP, EventKind.CREEP_START)  # sliding begins
 
 
 @dataclass(frozen=True)
@@ -40,7 +43,8 @@ class Frame:
         Index into ``res.rows`` / ``res.states`` of the state drawn; None after
         an ejection (no fold).
     kind : str
-        ``stick``, ``cascade``, ``slip``, ``creep``, ``fall`` or ``end``.
+        ``stick``, ``slip``, ``creep`` (the rows' :class:`~ctrt_sim.sim.kinds.Phase`),
+        or the animation's own ``cascade`` (slip at one instant), ``fall`` or ``end``.
     ms : float
         How long the frame is shown (wall clock, ms).
     slow : float or None
@@ -86,7 +90,7 @@ def episodes(rows) -> list[tuple[str, int, int]]:
             groups.append([r["phase"], i, i])
     out = []
     for ph, a, b in groups:
-        if ph == "slip" and rows[a]["t_s"] == rows[b]["t_s"]:
+        if ph == Phase.SLIP and rows[a]["t_s"] == rows[b]["t_s"]:
             ph = "cascade"
         out.append((ph, a, b))
     return out
@@ -131,7 +135,7 @@ def _fall(fall_s, fps):
 
 def stick_slow(rows, eps, fps) -> float:
     """Wall s per simulated s of the stick phases: 1, or faster for a long push."""
-    total = sum(rows[b]["t_s"] - rows[a]["t_s"] for k, a, b in eps if k == "stick")
+    total = sum(rows[b]["t_s"] - rows[a]["t_s"] for k, a, b in eps if k == Phase.STICK)
     return 1.0 / round_up(total * fps / MAX_STICK_FRAMES)
 
 
@@ -156,15 +160,15 @@ def schedule(rows, fps: int, fall_s: float | None = None) -> list[Frame]:
     frames: list[Frame] = []
     for j, (kind, a, b) in enumerate(eps):
         t_next = rows[eps[j + 1][1]]["t_s"] if j + 1 < len(eps) else None
-        if kind == "stick":
+        if kind == Phase.STICK:
             frames += _timed(rows, a, b, s_stick, fps, "stick", t_next)
         elif kind == "cascade":
             frames += _cascade(a, b, fps)
-        elif kind in ("slip", "creep"):
+        elif kind in (Phase.SLIP, Phase.CREEP):
             d = rows[b]["t_s"] - rows[a]["t_s"]
             slow = 1.0 if d >= SLIP_WALL_S or d <= 0 else round_up(SLIP_WALL_S / d)
-            frames += _timed(rows, a, b, slow, fps, kind, t_next)
-    if eps and eps[-1][0] == "ejected":
+            frames += _timed(rows, a, b, slow, fps, str(kind), t_next)
+    if eps and eps[-1][0] == Phase.EJECTED:
         frames += _fall(fall_s, fps)
         frames.append(Frame(None, "end", END_HOLD_MS, None, fall=1.0, fall_t=fall_s))
     elif frames:
@@ -179,16 +183,17 @@ def event_rows(rows, events) -> list[int]:
     """For each event, the index of the row from which it is shown as having happened."""
     out, cur, n = [], 0, len(rows)
     for ev in events:
-        if ev.kind in ("slip_start", "back_slip", "creep_start"):
+        if ev.kind in SLIDES:
             j = next(
                 (
                     i
                     for i in range(cur, n)
-                    if rows[i]["phase"] in ("slip", "creep") and rows[i]["t_s"] >= ev.t - 1e-12
+                    if rows[i]["phase"] in (Phase.SLIP, Phase.CREEP)
+                    and rows[i]["t_s"] >= ev.t - 1e-12
                 ),
                 n - 1,
             )
-        elif ev.kind == "ejection":
+        elif ev.kind == EventKind.EJECTION:
             j = n - 1
         else:  # restick, creep_end: the last sliding row at or before it
             j = next((i - 1 for i in range(cur, n) if rows[i]["t_s"] > ev.t + 1e-12), n - 1)

@@ -7,13 +7,21 @@ beside them when the scene has ``[units]``.
 
 from __future__ import annotations
 
+from ..sim.kinds import EventKind, Phase, StopReason
+
+# the colour of each frame kind (the animation's own: a cascade is a slip at one instant)
 PHASE_COLOR = {
-    "stick": "tab:green",
-    "cascade": "tab:purple",
-    "slip": "tab:purple",
-    "creep": "tab:orange",
+    "stick": Phase.STICK.color,
+    "cascade": Phase.SLIP.color,
+    "slip": Phase.SLIP.color,
+    "creep": Phase.CREEP.color,
     "fall": "tab:red",
     "end": "0.2",
+}
+END_BANNER = {  # the last frame of a run whose push ran to its end
+    StopReason.END_OF_PUSH: "END OF PUSH: the pocket still holds the coin",
+    StopReason.CREEPING: "END OF PUSH: still creeping, the coin is held",
+    StopReason.SLIPPING: "END OF PUSH: still slipping, the coin is held",
 }
 MAX_NAME = 60
 
@@ -36,7 +44,7 @@ def slip_label(res) -> str:
 def banner(frame, res, after_restick: bool, back: bool, now: str = "") -> tuple[str, str]:
     """The phase written on the frame, and its colour (``now``: an event at this frame)."""
     k = frame.kind
-    if now == "restick" and k != "end":
+    if now == EventKind.RESTICK and k != "end":
         return "RE-STICK: kinetic friction holds the rubber again", PHASE_COLOR["stick"]
     if k == "stick":
         txt = "STICK again: the pocket holds the coin" if after_restick else None
@@ -53,12 +61,9 @@ def banner(frame, res, after_restick: bool, back: bool, now: str = "") -> tuple[
         txt = "EJECTED: the pocket lets go, the coin falls"
     elif res.ejected:
         txt = "THROUGH THE RUBBER: the coin lies in the cup"
-    elif res.stop_reason == "end of push":
-        txt = "END OF PUSH: the pocket still holds the coin"
-    elif res.stop_reason.startswith("end of push"):
-        txt = "END OF PUSH: still slipping, the coin is held"
     else:
-        txt = f"RUN STOPPED ({res.stop_reason}): the last state solved"
+        stop = StopReason(res.stop_reason)
+        txt = END_BANNER.get(stop) or f"RUN STOPPED ({stop.label}): the last state solved"
     return txt, PHASE_COLOR[k]
 
 

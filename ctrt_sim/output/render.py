@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _progress
+from ..sim.kinds import EventKind
 from . import _render_geometry as geo
 from ._render_schedule import END_HOLD_MS, Frame, event_rows, schedule
 
@@ -123,7 +124,7 @@ def make_plan(res, fps: int) -> Plan:
         frames = [Frame(None, "end", END_HOLD_MS, None, fall=1.0)]
     h_min = min((float(np.min(p.thickness)) for p in profs.values()), default=0.1)
     T_vals = [r["T_ext_T0"] for r in rows] + [sc.push.peak]
-    ej = res.first("ejection")
+    ej = res.first(EventKind.EJECTION)
     return Plan(
         frames,
         w,
@@ -232,10 +233,10 @@ class Movie:
 
         pairs = list(zip(self.res.events, self.plan.ev_rows, strict=True))
         seen = [ev.kind for ev, r in pairs if r <= i]
-        starts = [k for k in seen if k in ("slip_start", "back_slip")]
+        starts = [k for k in seen if k in (EventKind.SLIP_START, EventKind.BACK_SLIP)]
         now = next((ev.kind for ev, r in pairs if r == i and f.row is not None), "")
-        back = bool(starts) and starts[-1] == "back_slip"
-        txt, color = banner(f, self.res, "restick" in seen, back, now)
+        back = bool(starts) and starts[-1] == EventKind.BACK_SLIP
+        txt, color = banner(f, self.res, EventKind.RESTICK in seen, back, now)
         self.banner.set_text(txt)
         self.banner.set_color(color)
         row = (

@@ -9,15 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..sim.result import EVENT_WORDS
+from ..sim.kinds import EventKind, Phase, StopReason
 from ._mpl import caption, figure
-
-EVENT_COLOR = {
-    "slip_start": "tab:red",
-    "ejection": "black",
-    "restick": "tab:green",
-    "back_slip": "tab:brown",
-}
 
 
 def timeline_data(res) -> dict:
@@ -76,7 +69,7 @@ MAX_EVENTS_LISTED = 14
 def _events(aT, ar, am, d, t_end):
     """Each event a vertical line, numbered at the top of the push panel."""
     for i, ev in enumerate(d["events"], start=1):
-        c = EVENT_COLOR.get(ev["kind"], "0.3")
+        c = EventKind(ev["kind"]).color
         for ax in (aT, ar, am):
             ax.axvline(ev["t"], color=c, lw=0.9, ls="--", alpha=0.8)
         if i <= MAX_EVENTS_LISTED or i > len(d["events"]) - 3:
@@ -92,7 +85,7 @@ def _events(aT, ar, am, d, t_end):
                 color=c,
                 weight="bold",
             )
-    ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
+    ej = [ev for ev in d["events"] if ev["kind"] == EventKind.EJECTION]
     for ax in (aT, ar, am):
         if ej:
             ax.axvspan(ej[0]["t"], t_end, color="0.85", alpha=0.5, lw=0)
@@ -129,10 +122,10 @@ def _event_list(ax, d):
             continue
         i, e = item
         lines.append(
-            f"{i:>3}  {e['t']:9.4f}  {EVENT_WORDS.get(e['kind'], e['kind']):<13}"
+            f"{i:>3}  {e['t']:9.4f}  {EventKind(e['kind']).words:<13}"
             f"  {e['T_ext']:.4f}  {e['r_c']:.4f}"
         )
-    lines.append(f"outcome: {d['stop_reason']}")
+    lines.append(f"outcome: {StopReason(d['stop_reason']).words}")
     ax.text(
         0.0,
         1.0,
@@ -148,23 +141,23 @@ def _event_list(ax, d):
 def _slip_panel(ac, d):
     """The slip and creep themselves: ``mu_c`` against ``r_c`` while the rubber slides."""
     fin = np.isfinite(d["mu_c"])
-    moving = ((d["phase"] == "slip") | (d["phase"] == "creep")) & fin
+    moving = ((d["phase"] == Phase.SLIP) | (d["phase"] == Phase.CREEP)) & fin
     if not moving.any():
         ac.axis("off")
         ac.text(0.5, 0.5, "no slip in this push", ha="center", transform=ac.transAxes)
         return
     top = min(1.08 * float(np.nanmax(d["mu_c"][moving])), 3.0 * d["mu_s"])
     shown = fin & (d["mu_c"] <= 0.96 * top)  # mu_c grows without bound as the fold vanishes
-    for phase, color, mk, label in (
-        ("creep", "tab:orange", "o", r"$\mu_c$ while creeping"),
-        ("slip", "tab:green", ".", r"$\mu_c$ while slipping"),
-    ):
+    for phase, mk in ((Phase.CREEP, "o"), (Phase.SLIP, ".")):
         sel = shown & (d["phase"] == phase)
         if sel.any():
-            ac.plot(d["r_c"][sel], d["mu_c"][sel], mk, color=color, ms=4, zorder=3, label=label)
+            label = rf"$\mu_c$ while {phase.words}"
+            ac.plot(
+                d["r_c"][sel], d["mu_c"][sel], mk, color=phase.color, ms=4, zorder=3, label=label
+            )
     for kw in _mu_lines(d).values():
         ac.axhline(**kw)
-    ej = [ev for ev in d["events"] if ev["kind"] == "ejection"]
+    ej = [ev for ev in d["events"] if ev["kind"] == EventKind.EJECTION]
     if ej:
         ac.axvline(
             ej[0]["r_c"],
@@ -173,7 +166,7 @@ def _slip_panel(ac, d):
             ls=(0, (4, 2)),
             label=r"ejection: $T_{ext} = T_{max}(r_c)$",
         )
-    slip = (d["phase"] == "slip") & fin
+    slip = (d["phase"] == Phase.SLIP) & fin
     sub = ""
     if slip.any() and np.ptp(d["t"][slip]) < 1e-9:
         sub = f"\n(quasi-static, at frozen $T_{{ext}}$ = {d['T_ext'][slip][0]:.4f} $T_0$)"

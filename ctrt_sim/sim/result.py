@@ -10,20 +10,11 @@ from __future__ import annotations
 import csv
 from dataclasses import asdict, dataclass, field
 
+from .kinds import EventKind, StopReason
 from .scene import Scene
 
 COLUMNS = ["t_s", "step", "T_ext_T0", "r_c", "r_h", "R_h", "mu_c", "phase"]
 UNIT_COLUMNS = ["T_ext_N_per_m", "edge_force_N"]
-EVENT_WORDS = {  # every event kind, and how reports and figures say it
-    "slip_start": "slip starts",
-    "restick": "re-sticks",
-    "ejection": "coin ejected",
-    "back_slip": "back-slip",
-    "creep_start": "creep starts",
-    "creep_end": "creep ends",
-}
-EVENT_KINDS = tuple(EVENT_WORDS)
-PHASES = ("stick", "slip", "creep", "ejected")
 
 
 @dataclass(frozen=True)
@@ -32,8 +23,9 @@ class Event:
 
     Attributes
     ----------
-    kind : str
-        One of :data:`EVENT_KINDS`.
+    kind : EventKind
+        What happened (:class:`~ctrt_sim.sim.kinds.EventKind`; plain text is
+        read as its member, and an unknown kind raises ``ValueError``).
     t : float
         Time (s).
     T_ext : float
@@ -50,9 +42,12 @@ class Event:
     r_c: float
     note: str = ""
 
+    def __post_init__(self):
+        object.__setattr__(self, "kind", EventKind(self.kind))
+
     def as_dict(self) -> dict:
         """The event as a dict of plain values (for ``summary.json``)."""
-        return asdict(self)
+        return asdict(self) | {"kind": self.kind.value}
 
 
 @dataclass
@@ -67,13 +62,15 @@ class Result:
         In time order.
     rows : list of dict
         One per output step or cascade sub-state, keys :data:`COLUMNS` (plus
-        :data:`UNIT_COLUMNS` with ``[units]``); ``phase`` is ``stick``, ``slip``
-        or ``ejected``; quantities undefined after ejection are ``None``.
+        :data:`UNIT_COLUMNS` with ``[units]``); ``phase`` is a
+        :class:`~ctrt_sim.sim.kinds.Phase` value (``stick``, ``slip``, ``creep``
+        or ``ejected``); quantities undefined after ejection are ``None``.
     states : list of Equilibrium or None
         The solved state of each row (``None`` where there is no fold), so that
         drawing a run never solves a state again.
-    stop_reason : str
-        Why the run ended.
+    stop_reason : StopReason or str
+        Why the run ended: a :class:`~ctrt_sim.sim.kinds.StopReason` (or its
+        value as plain text; read it with ``StopReason(res.stop_reason)``).
     error : str or None
         The message of a failed solve (the run stopped there).
     """
@@ -82,20 +79,20 @@ class Result:
     events: list[Event] = field(default_factory=list)
     rows: list[dict] = field(default_factory=list)
     states: list = field(default_factory=list, repr=False)
-    stop_reason: str = "end of push"
+    stop_reason: str = StopReason.END_OF_PUSH
     error: str | None = None
 
     @property
     def ejected(self) -> bool:
         """Whether the coin was ejected."""
-        return any(e.kind == "ejection" for e in self.events)
+        return any(e.kind == EventKind.EJECTION for e in self.events)
 
-    def first(self, kind: str) -> Event | None:
-        """The first event of ``kind``, or None."""
+    def first(self, kind: EventKind) -> Event | None:
+        """The first event of ``kind`` (an :class:`EventKind` or its value), or None."""
         return next((e for e in self.events if e.kind == kind), None)
 
-    def count(self, kind: str) -> int:
-        """How many events of ``kind``."""
+    def count(self, kind: EventKind) -> int:
+        """How many events of ``kind`` (an :class:`EventKind` or its value)."""
         return sum(1 for e in self.events if e.kind == kind)
 
     @property
@@ -120,18 +117,18 @@ class Result:
             "slip_model": "rate-dependent" if sc.drag else "quasi-static",
             "drag": sc.drag,
             "ejected": self.ejected,
-            "release": ev(self.first("slip_start")),
-            "ejection": ev(self.first("ejection")),
+            "release": ev(self.first(EventKind.SLIP_START)),
+            "ejection": ev(self.first(EventKind.EJECTION)),
             "events": [e.as_dict() for e in self.events],
-            "stop_reason": self.stop_reason,
+            "stop_reason": str(self.stop_reason),
             "error": self.error,
             "n_rows": len(self.rows),
-            "event_counts": {k: n for k in EVENT_KINDS if (n := self.count(k))},
+            "event_counts": {k.value: n for k in EventKind if (n := self.count(k))},
             "inputs": sc.inputs(),
         }
         if sc.units:
             T0 = sc.units.T0_N_per_m
-            rel = self.first("slip_start")
+            rel = self.first(EventKind.SLIP_START)
             out["units"] = {
                 "T0_N_per_m": T0,
                 "release_T_ext_N_per_m": None if rel is None else rel.T_ext * T0,

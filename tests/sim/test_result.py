@@ -9,7 +9,7 @@ from conftest import SCENARIOS
 
 from ctrt_sim import load_scene, scene_from_dict, simulate
 from ctrt_sim.output.writers import summary_json
-from ctrt_sim.sim.result import EVENT_KINDS, PHASES
+from ctrt_sim.sim.kinds import EVENT_KINDS, PHASES
 
 SHIPPED = sorted(p for p in SCENARIOS.glob("*.toml") if "sweep" not in p.stem)
 
