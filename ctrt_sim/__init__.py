@@ -19,6 +19,7 @@ from .errors import (
     SolverError,
 )
 from .model.batch import equilibrium_batch, fold_family, release_tension_batch
+from .model.catalog import MATERIALS, get_material, register_material
 from .model.equilibrium import (
     T_max,
     equilibrium,
@@ -27,7 +28,7 @@ from .model.equilibrium import (
     release_tension,
     rest_friction,
 )
-from .model.materials import MATERIALS, get_material
+from .model.material import InvariantMaterial, Material, Parameter
 from .model.state import Equilibrium, Profile
 from .sim.result import Event, Result
 from .sim.scene import Scene, load_scene, scene_from_dict
@@ -40,9 +41,12 @@ __all__ = [
     "Equilibrium",
     "Event",
     "InputError",
+    "InvariantMaterial",
     "MATERIALS",
+    "Material",
     "NoEquilibriumError",
     "NotRealizableError",
+    "Parameter",
     "Profile",
     "Result",
     "Scene",
@@ -58,6 +62,7 @@ __all__ = [
     "load_scene",
     "release_state",
     "release_tension",
+    "register_material",
     "release_tension_batch",
     "rest_friction",
     "scene_from_dict",

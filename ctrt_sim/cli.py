@@ -215,8 +215,8 @@ def _add_solve(sub):
     s.add_argument(
         "--material",
         default="neo-hookean",
-        help="hookean, neo-hookean (default), mooney-rivlin, gent, or with parameters as "
-        "printed, e.g. 'gent(J_m=20)' (see ctrt-sim materials)",
+        help="a material name (default neo-hookean), or with parameters as printed, e.g. "
+        "'gent(J_m=20)'; `ctrt-sim materials` lists them all",
     )
     s.add_argument("--mu", type=float, default=None, help="static friction: also the release")
     s.add_argument("--r-m", dest="r_m", type=float, default=1.2, help="held edge (default 1.2)")

@@ -33,6 +33,7 @@ from ..errors import CtrtError
 from ..model import _dop853, _general
 from ..model import shooting as sh
 from ..model.batch import equilibrium_batch
+from ..model.catalog import shipped
 from ..model.equilibrium import T_max, equilibrium
 from ..model.materials import NeoHookean
 from ..sim._schema import read_toml
@@ -339,15 +340,11 @@ def study_scenes(repeats: int) -> list[dict]:
     raw.pop("output", None)
     raw.pop("units", None)
     rows = []
-    for model, params, mu in (
-        ("hookean", {}, (0.6, 0.45)),
-        ("neo-hookean", {}, (0.6, 0.45)),
-        ("mooney-rivlin", {"C01_over_C10": 0.1}, (0.6, 0.45)),
-        ("gent", {"J_m": 30.0}, (0.6, 0.45)),
-    ):
+    for mat in shipped():
+        model = mat.name
         d = dict(raw)
-        d["material"] = {"model": model, **params}
-        d["friction"] = {"static": mu[0], "kinetic": mu[1]}
+        d["material"] = {"model": model, **mat.params()}
+        d["friction"] = {"static": 0.6, "kinetic": 0.45}
         sc = scene_from_dict(d)
         t = _median_time(lambda sc=sc: simulate(sc), repeats)
         r = simulate(sc)

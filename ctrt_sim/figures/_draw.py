@@ -15,23 +15,6 @@ from ..output._mpl import caption, figure
 
 MU_YMAX = 2.0
 
-MODEL_LABEL = {
-    "hookean": "Hookean",
-    "neo-hookean": "neo-Hookean",
-    "mooney-rivlin": r"Mooney-Rivlin ($C_{01}/C_{10}=0.1$)",
-    "gent": r"Gent ($J_m=30$)",
-}
-# Styles that keep near-coincident curves visible: neo-Hookean is a wide translucent
-# band at the bottom, the other models thinner opaque lines drawn over it.
-MODEL_LW = {"hookean": 1.4, "neo-hookean": 5.5, "mooney-rivlin": 2.4, "gent": 1.5}
-MODEL_ALPHA = {"hookean": 1.0, "neo-hookean": 0.4, "mooney-rivlin": 1.0, "gent": 1.0}
-MODEL_Z = {"neo-hookean": 1.0, "mooney-rivlin": 2.0, "hookean": 3.0, "gent": 3.5}
-MODEL_COLOR = {
-    "hookean": "black",
-    "neo-hookean": "tab:blue",
-    "mooney-rivlin": "tab:orange",
-    "gent": "#118811",
-}
 # an ordered palette whose neighbours stay apart (RGB distance > 0.3)
 RC_PALETTE = ("#08306b", "#2171b5", "#17becf", "#2ca02c", "#bcbd22", "#ff7f0e", "#d62728")
 # the stability limits of Fig. 17: hues outside viridis, each with its own dashes
@@ -42,14 +25,32 @@ LOCUS_STYLE = (
 )
 
 
+def _material(model):
+    """A material object from a catalogue name (its default parameters) or an object."""
+    from ..model.catalog import get_material
+
+    return get_material(model)
+
+
 def model_style(model):
-    """``color, lw, alpha, zorder`` of ``model`` (see :data:`MODEL_LW`)."""
-    return dict(
-        color=MODEL_COLOR[model],
-        lw=MODEL_LW[model],
-        alpha=MODEL_ALPHA[model],
-        zorder=MODEL_Z[model],
-    )
+    """``color, lw, alpha, zorder`` of ``model`` (a name or a material): its declared
+    style (near-coincident curves stay visible: neo-Hookean is a wide translucent band
+    at the bottom, the others thinner lines over it), or a default one."""
+    from ..model.catalog import style
+
+    return style(_material(model))
+
+
+def model_label(model) -> str:
+    """``Gent ($J_m$ = 30)``: the material for a legend."""
+    from ..model.catalog import label
+
+    return label(_material(model))
+
+
+def model_color(model) -> str:
+    """The colour of ``model`` in every figure."""
+    return model_style(model)["color"]
 
 
 def runs(mask):
@@ -249,8 +250,8 @@ def models_profile_figure(d, models, title, cap, panel_title):
             s = pan["states"][m]
             if "r" not in s or not s["valid"]:
                 continue
-            by_region(ax, s, "R", label=MODEL_LABEL[m], **model_style(m))
-            hole_marker(ax, s, "R", MODEL_COLOR[m])
+            by_region(ax, s, "R", label=model_label(m), **model_style(m))
+            hole_marker(ax, s, "R", model_color(m))
         ax.set(
             xlim=(0, d["r_m"]),
             ylim=(0, top),

@@ -13,7 +13,7 @@ import numpy as np
 from .._checks import R_M_DEFAULT as R_M
 from .._resources import scenario_path
 from ..model.batch import equilibrium_batch
-from ..model.materials import get_material
+from ..model.catalog import shipped
 from ..output.timeline import timeline_data as run_timeline
 from ..sim.scene import load_scene
 from ..sim.stepper import simulate
@@ -29,14 +29,10 @@ SCENE = "classic_quarter.toml"
 CTRT_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
 
 
-def materials4():
-    """The four materials compared in the extras: ``[(key, material), ...]``."""
-    return [
-        ("hookean", get_material("hookean")),
-        ("neo-hookean", get_material("neo-hookean")),
-        ("mooney-rivlin", get_material("mooney-rivlin", C01_over_C10=0.1)),
-        ("gent", get_material("gent", J_m=30)),
-    ]
+def materials():
+    """The materials compared in the extras, every shipped model with its default
+    parameters: ``[(name, material), ...]``."""
+    return [(m.name, m) for m in shipped()]
 
 
 def fig06_data(tensions=TENSIONS, r_m=R_M):
@@ -125,7 +121,7 @@ def models_profile_data(r_c, tensions=MODEL_TENSIONS, models=("hookean", "neo-ho
     -------
     dict
     """
-    mats = dict(materials4())
+    mats = dict(materials())
     return dict(
         r_c=r_c,
         r_m=r_m,
@@ -284,7 +280,7 @@ def materials_rh_data(tensions=(0.0, 0.10), r_m=R_M):
     return dict(
         r_m=r_m,
         panels=[
-            dict(T_ext=T, curves={k: rh_vs_rc(m, T, r_m=r_m) for k, m in materials4()})
+            dict(T_ext=T, curves={k: rh_vs_rc(m, T, r_m=r_m) for k, m in materials()})
             for T in tensions
         ],
     )
@@ -307,7 +303,7 @@ def materials_mu_data(r_cs=(0.5, 0.3), r_m=R_M):
     return dict(
         r_m=r_m,
         panels=[
-            dict(r_c=rc, curves={k: mu_vs_rh(m, rc, r_m=r_m) for k, m in materials4()})
+            dict(r_c=rc, curves={k: mu_vs_rh(m, rc, r_m=r_m) for k, m in materials()})
             for rc in r_cs
         ],
     )
@@ -332,7 +328,7 @@ def materials_release_data(mus=(0.6, 1.1), r_m=R_M, n=60):
     """
     out = dict(r_m=r_m, mus=mus, release={}, tmax={})
     r_c = np.linspace(0.05, 0.95, n)
-    for k, m in materials4():
+    for k, m in materials():
         tm = equilibrium_batch(r_c, 0.0, material=m, r_m=r_m)["T_max"]
         ok = np.isfinite(tm) & m.top_within_limit(r_c)
         out["tmax"][k] = dict(r_c=r_c[ok], T_max=tm[ok])
@@ -363,7 +359,7 @@ def materials_profile_data(r_cs=(0.5, 0.3), T_ext=0.10, r_m=R_M):
             dict(
                 r_c=rc,
                 T_ext=T_ext,
-                states={k: profile_state(m, rc, T_ext, r_m=r_m) for k, m in materials4()},
+                states={k: profile_state(m, rc, T_ext, r_m=r_m) for k, m in materials()},
             )
             for rc in r_cs
         ],

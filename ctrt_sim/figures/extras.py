@@ -1,4 +1,4 @@
-"""Figures beyond the paper: the four materials side by side and a simulated push.
+"""Figures beyond the paper: the shipped materials side by side and a simulated push.
 
 Each ``build_*(data)`` takes the dict of the matching :mod:`.data` function and
 returns a matplotlib ``Figure`` (Agg canvas, no pyplot).
@@ -8,12 +8,12 @@ from __future__ import annotations
 
 from ..output.timeline import build_timeline as run_timeline_figure
 from ._draw import (
-    MODEL_COLOR,
-    MODEL_LABEL,
     T_label,
     caption,
     end_marker_legend,
     figure,
+    model_color,
+    model_label,
     model_style,
     models_profile_figure,
     mu_axes,
@@ -21,23 +21,23 @@ from ._draw import (
     rh_axes,
     rh_curve,
 )
-from .data import SCENE, materials4
+from .data import SCENE, materials
 
 
 def build_materials_rh(d):
-    """Extra: ``R_h(r_c)`` for the four materials, one panel per ``T_ext``."""
+    """Extra: ``R_h(r_c)`` for the the shipped materials, one panel per ``T_ext``."""
     fig, axs = figure(1, 2, size=(11, 4.8))
     for k, (ax, pan) in enumerate(zip(axs[0], d["panels"], strict=True)):
         for key, c in pan["curves"].items():
             st = model_style(key)
             rh_curve(
-                ax, c, st["color"], MODEL_LABEL[key], st["lw"], z=st["zorder"], alpha=st["alpha"]
+                ax, c, st["color"], model_label(key), st["lw"], z=st["zorder"], alpha=st["alpha"]
             )
         rh_axes(ax)
         end_marker_legend(ax)
         ax.set_title(f"({'ab'[k]}) {T_label(pan['T_ext'])}", fontsize=11)
         ax.legend(fontsize=8, loc="lower right")
-    fig.suptitle("Hole radius vs $r_c$: four materials")
+    fig.suptitle("Hole radius vs $r_c$: the shipped materials")
     caption(
         fig,
         f"extra (cf. paper Figs. 6, 15, 17): r_m = {d['r_m']:g}; the Gent curves start where "
@@ -47,13 +47,13 @@ def build_materials_rh(d):
 
 
 def build_materials_mu(d):
-    """Extra: ``mu_c(r_h)`` for the four materials, one panel per ``r_c``."""
+    """Extra: ``mu_c(r_h)`` for the the shipped materials, one panel per ``r_c``."""
     fig, axs = figure(1, 2, size=(11, 4.8))
     for k, (ax, pan) in enumerate(zip(axs[0], d["panels"], strict=True)):
         for key, c in pan["curves"].items():
             st = model_style(key)
             mu_curve(
-                ax, c, st["color"], MODEL_LABEL[key], st["lw"], z=st["zorder"], alpha=st["alpha"]
+                ax, c, st["color"], model_label(key), st["lw"], z=st["zorder"], alpha=st["alpha"]
             )
         mu_axes(ax)
         ax.set_xlim(pan["r_c"] - 0.02, 1.0)
@@ -61,7 +61,7 @@ def build_materials_mu(d):
         ax.plot([], [], "o", color="0.3", ms=4, label=r"rest, $T_{ext} = 0$")
         ax.set_title(f"({'ab'[k]}) $r_c = {pan['r_c']:g}$", fontsize=11)
         ax.legend(fontsize=8, loc="upper right")
-    fig.suptitle(r"Critical friction $\mu_c$ vs hole radius: four materials")
+    fig.suptitle(r"Critical friction $\mu_c$ vs hole radius: the shipped materials")
     caption(
         fig,
         f"extra (cf. paper Fig. 16): r_m = {d['r_m']:g}; r_h runs from r_c (T_ext -> T_max) "
@@ -71,14 +71,14 @@ def build_materials_mu(d):
 
 
 def build_materials_release(d):
-    """Extra: release tension and ``T_max`` against ``r_c`` for the four materials."""
+    """Extra: release tension and ``T_max`` against ``r_c`` for the the shipped materials."""
     fig, axs = figure(1, len(d["mus"]), size=(11, 4.8), sharey=True)
     for k, (ax, mu) in enumerate(zip(axs[0], d["mus"], strict=True)):
-        for key, _ in materials4():
+        for key, _ in materials():
             tm, lo = d["tmax"][key], d["release"][key][k]
-            ax.plot(lo["r_c"], lo["T_release"], "-", label=MODEL_LABEL[key], **model_style(key))
+            ax.plot(lo["r_c"], lo["T_release"], "-", label=model_label(key), **model_style(key))
             # T_max on top of every release curve (a release line must not hide it)
-            ax.plot(tm["r_c"], tm["T_max"], ":", color=MODEL_COLOR[key], lw=1.5, zorder=6)
+            ax.plot(tm["r_c"], tm["T_max"], ":", color=model_color(key), lw=1.5, zorder=6)
         ax.plot([], [], ":", color="0.3", label=r"$T_{max}$: fold vanishes (ejection)")
         ax.set(
             xlim=(0, 1),
@@ -100,11 +100,11 @@ def build_materials_release(d):
 
 
 def build_materials_profiles(d):
-    """Extra: ``R(r)`` for the four materials (cf. Figs. 13/14 (b))."""
+    """Extra: ``R(r)`` for the the shipped materials (cf. Figs. 13/14 (b))."""
     fig = models_profile_figure(
         d,
-        [k for k, _ in materials4()],
-        rf"Deformation $R(r)$ at {T_label(d['T_ext'])}: four materials",
+        [k for k, _ in materials()],
+        rf"Deformation $R(r)$ at {T_label(d['T_ext'])}: the shipped materials",
         f"extra (cf. paper Figs. 13/14 (b)): T_ext = {d['T_ext']:.2f} T0, r_m = {d['r_m']:g}",
         lambda pan: f"$r_c = {pan['r_c']:g}$",
     )

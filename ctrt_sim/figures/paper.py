@@ -14,11 +14,12 @@ import numpy as np
 from ..model import hookean as hk
 from ._draw import (
     LOCUS_STYLE,
-    MODEL_COLOR,
     T_label,
     caption,
     end_marker_legend,
     figure,
+    model_color,
+    model_label,
     models_profile_figure,
     mu_axes,
     mu_curve,
@@ -169,8 +170,8 @@ def build_fig15(d):
     lo, hi = d["band"]
     for a in (ax, ax2):
         a.axvspan(lo, hi, color="gold", alpha=0.15, lw=0)
-    rh_curve(ax, d["hookean"], MODEL_COLOR["hookean"], "Hookean")
-    rh_curve(ax, d["neo"], MODEL_COLOR["neo-hookean"], "neo-Hookean")
+    rh_curve(ax, d["hookean"], model_color("hookean"), model_label("hookean"))
+    rh_curve(ax, d["neo"], model_color("neo-hookean"), model_label("neo-hookean"))
     rh_axes(ax)
     ax.set_xlabel(None)
     ax.text(

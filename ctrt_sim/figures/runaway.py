@@ -16,21 +16,9 @@ import numpy as np
 
 from .._checks import R_M_DEFAULT
 from ..model.batch import equilibrium_batch, release_tension_batch
-from ..model.materials import get_material
+from ..model.catalog import get_material, label, shipped
 from ..output._mpl import caption, figure
 
-MATERIALS = (
-    ("hookean", {}),
-    ("neo-hookean", {}),
-    ("mooney-rivlin", {"C01_over_C10": 0.1}),
-    ("gent", {"J_m": 30.0}),
-)
-TITLE = {
-    "hookean": "Hookean",
-    "neo-hookean": "neo-Hookean",
-    "mooney-rivlin": r"Mooney-Rivlin, $C_{01}/C_{10}$ = 0.1",
-    "gent": r"Gent, $J_m$ = 30",
-}
 RELEASE_MU = (0.6, 1.1)  # 1.1: latex on aluminium (paper ref. 16)
 TRICK_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
 T_TOP = 0.4  # T_ext axis (T0)
@@ -105,8 +93,8 @@ def runaway_data(n_r: int = 72, n_s: int = 36, r_m: float = R_M_DEFAULT) -> dict
     grid = np.linspace(0.05, 0.95, n_r)
     s = np.linspace(0.0, 0.995, n_s)
     panels = []
-    for model, params in MATERIALS:
-        mat = get_material(model, **params)
+    for mat in shipped():
+        model, params = mat.name, mat.params()
         lock = mat.lock_r_c()
         r_c = grid if lock is None else np.union1d(grid, [lock * (1 + 1e-6)])
         d = slope_map(model, params, r_c, s, r_m)
@@ -158,7 +146,7 @@ def _panel(ax, d, p):
         ax.axvspan(r_c[0], p["lock"], facecolor="0.45", hatch="\\\\", edgecolor="0.3")
     ax.axvspan(*TRICK_RANGE, facecolor="none", edgecolor="#d62728", lw=1.2, ls="-.")
     ax.set(xlim=(d["r_c"][0], d["r_c"][-1]), ylim=(0, T_TOP))
-    ax.set_title(TITLE[p["model"]], fontsize=10)
+    ax.set_title(label(get_material(p["model"], **p["params"])), fontsize=10)
     b = p["boundary_at_rest"]
     if b is not None:
         ax.text(
@@ -174,16 +162,21 @@ def _panel(ax, d, p):
 
 
 def build_runaway(d):
-    """Four panels: red where a slip feeds itself (``d mu_c/d r_c > 0``: ejection), blue
-    where it does not (re-stick or creep), grey where no fold exists (``T_ext > T_max``)."""
+    """One panel per material, two columns: red where a slip feeds itself
+    (``d mu_c/d r_c > 0``: ejection), blue where it does not (re-stick or creep), grey
+    where no fold exists (``T_ext > T_max``). A spare panel holds the legend."""
     from matplotlib.patches import Patch
 
-    fig, axs = figure(2, 2, size=(10.5, 8.2), sharex=True, sharey=True)
-    for ax, p in zip(axs.flat, d["panels"], strict=True):
+    n = len(d["panels"])
+    rows = -(-n // 2)
+    fig, axs = figure(rows, 2, size=(10.5, 4.1 * rows), sharex=True, sharey=True)
+    used = axs.flat[:n]
+    for ax, p in zip(used, d["panels"], strict=True):
         _panel(ax, d, p)
-    for ax in axs[1]:
-        ax.set_xlabel(r"$r_c$ (material radius on the coin edge; stretch on top $1/r_c$)")
-    for ax in axs.flat:
+    for k, ax in enumerate(used):
+        if k >= n - 2:  # the lowest panel of each column
+            ax.set_xlabel(r"$r_c$ (material radius on the coin edge; stretch on top $1/r_c$)")
+            ax.xaxis.set_tick_params(labelbottom=True)
         ax.set_ylabel(r"edge tension $T_{ext}/T_0$")
     regions = [
         Patch(color="#fc9272", label=r"$d\mu_c/dr_c > 0$: slip feeds itself (ejection)"),
@@ -202,8 +195,13 @@ def build_runaway(d):
         ),
         Patch(facecolor="none", edgecolor="#d62728", ls="-.", label="the trick's range of $r_c$"),
     ]
-    lines = [ln for ln in axs[0, 1].lines if not ln.get_label().startswith("_")]
-    axs[0, 1].legend(handles=regions + lines, loc="upper right", fontsize=7.5, framealpha=0.9)
+    lines = [ln for ln in used[1].lines if not ln.get_label().startswith("_")]
+    if n % 2:  # the spare panel holds the legend
+        spare = axs.flat[n]
+        spare.set_axis_off()
+        spare.legend(handles=regions + lines, loc="center", fontsize=8.5, frameon=False)
+    else:
+        used[1].legend(handles=regions + lines, loc="upper right", fontsize=7.5, framealpha=0.9)
     fig.suptitle(
         "Where is the release a runaway? The sign of $d\\mu_c/dr_c$ at fixed edge tension",
         fontsize=11,

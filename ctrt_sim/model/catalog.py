@@ -1,84 +1,171 @@
-"""The catalogue of materials: names, parameters, defaults, ranges, limits, and how a
-material is written as text.
+"""The catalogue of materials: one registry, and everything derived from it.
 
-A material is named the way ctrt-sim prints it: ``neo-hookean``, ``gent(J_m=20)``,
-``mooney-rivlin(C01_over_C10=0.1)``. :func:`parse_material` reads that text back,
-so the same string works in the Python API, on the command line and in files.
+A material is a :class:`~ctrt_sim.model.material.Material` class that declares its
+name, parameters and limits. The registry holds the shipped ones
+(:data:`~ctrt_sim.model.materials.SHIPPED`), those registered in-process with
+:func:`register_material`, and those installed packages declare under the
+entry-point group ``ctrt_sim.materials`` (read only when a name is not found
+otherwise, so the plain path costs nothing). From the registry come: the
+material of a name or a spec string (``"gent(J_m=20)"`` both ways), the scene
+keys of a model, ``summary.json`` inputs, ``ctrt-sim materials``, labels and
+figure styles.
 """
 
 from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+import zlib
 
 from .._checks import suggest
 from ..errors import InputError
+from .material import Material, Parameter, number_text
+from .materials import SHIPPED
 
-
-@dataclass(frozen=True)
-class Parameter:
-    """One parameter of a strain energy: its default, the allowed range and its meaning."""
-
-    name: str
-    default: float
-    low: float
-    low_open: bool
-    meaning: str
-
-    def check(self, value, model: str) -> float:
-        """``value`` as a float inside the allowed range, or :class:`InputError`."""
-        key = f"{model}: {self.name}"
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"{key} = {value!r}: must be a number", key=self.name)
-        v = float(value)
-        if not math.isfinite(v) or (v <= self.low if self.low_open else v < self.low):
-            raise InputError(f"{key} = {value!r}: must be {self.allowed()}", key=self.name)
-        return v
-
-    def allowed(self) -> str:
-        """The allowed range as text (``> 0``, ``>= 0``)."""
-        return f"{'>' if self.low_open else '>='} {self.low:g}"
-
-
-@dataclass(frozen=True)
-class Entry:
-    """A material of the catalogue: what it models, its parameters and its limits."""
-
-    name: str
-    models: str
-    parameters: tuple[Parameter, ...] = ()
-    limits: str = "none: any stretch"
-
-
-CATALOG = {
-    e.name: e
-    for e in (
-        Entry(
-            "hookean",
-            "small-strain (quadratic) elasticity, paper Eq. (5); solved in closed form "
-            "(Table 1, Eq. 8)",
-            limits="not realizable at strong stretch near T_max (r_c < 1/3: R' >= 0 "
-            "inside region 2, paper Sect. 2.1.3)",
-        ),
-        Entry("neo-hookean", "ideal rubber, W = (G/2)(I1 - 3), paper Eq. (21); the default"),
-        Entry(
-            "mooney-rivlin",
-            "Rivlin's Eq. (1) to first order in both invariants, W = C10 (I1 - 3) + C01 (I2 - 3)",
-            (Parameter("C01_over_C10", 0.1, 0.0, False, "weight of the I2 term (0: neo-Hookean)"),),
-        ),
-        Entry(
-            "gent",
-            "strain-stiffening rubber, W = -(G J_m/2) ln(1 - (I1 - 3)/J_m), locking as "
-            "I1 -> 3 + J_m",
-            (Parameter("J_m", 30.0, 0.0, True, "locking limit of I1 - 3 (large: neo-Hookean)"),),
-            limits="locks: no sheet with I1 - 3 >= J_m; on the coin I1 - 3 = 2/r_c^2 + r_c^4 "
-            "- 3, so r_c must exceed the locking radius (about 0.246 for J_m = 30)",
-        ),
-    )
-}
-
+ENTRY_POINT_GROUP = "ctrt_sim.materials"
+DEFAULT = "neo-hookean"
+_NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
 _TEXT = re.compile(r"^\s*([A-Za-z][\w-]*)\s*(?:\((.*)\))?\s*$")
+# figure styles for materials that declare none: well-separated hues, chosen by name
+_PALETTE = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+
+MATERIALS: dict[str, type[Material]] = {cls.name: cls for cls in SHIPPED}
+_entry_points_read = False
+
+
+def register_material(cls: type[Material]) -> type[Material]:
+    """Make a material class usable everywhere: scenes, spec strings, the CLI, sweeps, maps.
+
+    The class is checked before it is accepted: a lower-case ``name``, parameters
+    declared as :class:`Parameter`, and an energy in units of the small-strain
+    shear modulus (at the reference state ``W_1 = W_2 = 0``, ``W_11 = 4``,
+    ``W_12 = 2``, evaluated with the default parameters). Registering the same
+    class twice is harmless; usable as a class decorator.
+
+    Parameters
+    ----------
+    cls : type
+        A subclass of :class:`~ctrt_sim.model.material.Material`.
+
+    Returns
+    -------
+    type
+        ``cls`` itself.
+
+    Raises
+    ------
+    InputError
+        Not a material class, a bad name or parameter declaration, a name taken by
+        another class, or an energy not normalised to ``G = 1``.
+    """
+    if not (isinstance(cls, type) and issubclass(cls, Material)):
+        raise InputError(f"register_material: {cls!r} is not a subclass of ctrt_sim.Material")
+    name = getattr(cls, "name", None)
+    if not (isinstance(name, str) and _NAME.match(name)) or name == Material.name:
+        raise InputError(
+            f"register_material: {cls.__name__}.name = {name!r}: must be a lower-case name "
+            "such as 'ogden1' (letters, digits, '-' and '_')"
+        )
+    have = MATERIALS.get(name)
+    if have is not None and have is not cls:
+        raise InputError(
+            f"register_material: the name {name!r} is taken by {have.__module__}.{have.__name__}"
+        )
+    _check_declaration(cls)
+    MATERIALS[name] = cls
+    return cls
+
+
+def _check_declaration(cls) -> None:
+    """The parameters are :class:`Parameter` objects and the energy is in units of G."""
+    params = getattr(cls, "parameters", ())
+    if not isinstance(params, tuple) or not all(isinstance(p, Parameter) for p in params):
+        raise InputError(f"{cls.name}: parameters must be a tuple of ctrt_sim.Parameter")
+    for p in params:
+        p.check(p.default, cls.name)
+    try:
+        mat = cls(**{p.name: p.default for p in params})
+        w1, w2, w11, w12 = (float(x) for x in mat.derivs(1.0, 1.0))
+        missing = [p.name for p in params if not hasattr(mat, p.name)]
+    except InputError:
+        raise
+    except Exception as e:  # a user's class: say what failed, in one line
+        raise InputError(
+            f"{cls.name}: cannot evaluate derivs(1, 1) with the default parameters "
+            f"({type(e).__name__}: {e})"
+        ) from None
+    if missing:
+        raise InputError(f"{cls.name}: does not store its parameters {missing} as attributes")
+    want = (0.0, 0.0, 4.0, 2.0)
+    got = (w1, w2, w11, w12)
+    if not all(
+        math.isclose(g, w, rel_tol=1e-6, abs_tol=1e-6) for g, w in zip(got, want, strict=True)
+    ):
+        raise InputError(
+            f"{cls.name}: at l1 = l2 = 1, (W_1, W_2, W_11, W_12) = "
+            f"({', '.join(f'{g:.6g}' for g in got)}); an energy in units of the small-strain "
+            "shear modulus G gives (0, 0, 4, 2)"
+        )
+
+
+def _read_entry_points() -> None:
+    """Register the materials of installed packages (once, on the first unknown name)."""
+    global _entry_points_read
+    if _entry_points_read:
+        return
+    _entry_points_read = True
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        if ep.name in MATERIALS:
+            continue
+        try:
+            cls = ep.load()
+        except Exception as e:
+            raise InputError(
+                f"material {ep.name!r} (entry point {ep.value!r}) cannot be loaded: "
+                f"{type(e).__name__}: {e}"
+            ) from None
+        if getattr(cls, "name", None) != ep.name:
+            raise InputError(
+                f"entry point {ep.name!r} = {ep.value!r}: the class is named "
+                f"{getattr(cls, 'name', None)!r}, not {ep.name!r}"
+            )
+        register_material(cls)
+
+
+def names() -> tuple[str, ...]:
+    """Every material name: shipped, registered and installed (entry points)."""
+    _read_entry_points()
+    return tuple(MATERIALS)
+
+
+def material_class(name: str) -> type[Material]:
+    """The class of material ``name`` (case-insensitive).
+
+    Parameters
+    ----------
+    name : str
+        A material name, e.g. ``"gent"``.
+
+    Returns
+    -------
+    type
+
+    Raises
+    ------
+    InputError
+        No such material (with the closest name).
+    """
+    key = str(name).strip().lower()
+    if key not in MATERIALS:
+        _read_entry_points()
+    if key not in MATERIALS:
+        raise InputError(
+            f"material = {name!r}: must be one of {', '.join(MATERIALS)}{suggest(key, MATERIALS)}",
+            key="material",
+        )
+    return MATERIALS[key]
 
 
 def parse_material(text: str) -> tuple[str, dict]:
@@ -106,11 +193,7 @@ def parse_material(text: str) -> tuple[str, dict]:
             key="material",
         )
     name, inner = m.group(1).lower(), m.group(2)
-    if name not in CATALOG:
-        raise InputError(
-            f"material = {text!r}: must be one of {', '.join(CATALOG)}{suggest(name, CATALOG)}",
-            key="material",
-        )
+    material_class(name)
     params = {}
     for part in filter(None, (p.strip() for p in (inner or "").split(","))):
         key, eq, value = part.partition("=")
@@ -127,12 +210,12 @@ def parse_material(text: str) -> tuple[str, dict]:
 
 
 def check_parameters(name: str, params: dict) -> dict:
-    """The parameters of material ``name`` checked against the catalogue (floats).
+    """The parameters of material ``name`` checked against its declaration (floats).
 
     Parameters
     ----------
     name : str
-        A catalogue name (``gent``, ``mooney-rivlin``, ...).
+        A material name (``gent``, ``mooney-rivlin``, ...).
     params : dict
         Parameter names and values.
 
@@ -146,8 +229,7 @@ def check_parameters(name: str, params: dict) -> dict:
     InputError
         A parameter the material does not take, or a value out of range.
     """
-    entry = CATALOG[name]
-    known = {p.name: p for p in entry.parameters}
+    known = {p.name: p for p in material_class(name).parameters}
     for k in params:
         if k not in known:
             allowed = ", ".join(known) or "none"
@@ -157,21 +239,103 @@ def check_parameters(name: str, params: dict) -> dict:
     return {k: known[k].check(v, name) for k, v in params.items()}
 
 
-def material_parameters(mat) -> dict:
-    """The catalogue parameters of a material object, ``{name: value}`` (empty for
-    materials without parameters or outside the catalogue)."""
-    entry = CATALOG.get(getattr(mat, "name", None))
-    return {p.name: float(getattr(mat, p.name)) for p in entry.parameters} if entry else {}
+def get_material(material: str | Material = DEFAULT, **params) -> Material:
+    """A material object from a name and its parameters, or an object passed through.
+
+    Parameters
+    ----------
+    material : str or Material
+        A registered name (``hookean``, ``neo-hookean``, ``mooney-rivlin``, ``gent``, or
+        one of yours), also written with its parameters as ctrt-sim prints it
+        (``"gent(J_m=20)"``), or a :class:`Material` (returned as it is).
+    **params
+        The model's parameters (see ``ctrt-sim materials``).
+
+    Returns
+    -------
+    Material
+
+    Raises
+    ------
+    InputError
+        An unknown name, a parameter the model does not take, or a value out of range.
+    """
+    if isinstance(material, Material):
+        if params:
+            raise InputError("material parameters given with a material object")
+        return material
+    name, inline = parse_material(material)
+    if set(inline) & set(params):
+        raise InputError(f"material {material!r}: a parameter given twice", key="material")
+    checked = check_parameters(name, {**inline, **params})
+    return material_class(name)(**checked)
+
+
+def material_parameters(mat: Material) -> dict:
+    """The parameters of a material object, ``{name: value}`` (empty for none)."""
+    return mat.params()
+
+
+def shipped() -> list[Material]:
+    """One material of each shipped model, with its default parameters, in catalogue
+    order: what the figures and the default map compare."""
+    return [cls() for cls in SHIPPED]
+
+
+def title(mat: Material) -> str:
+    """The model's display name (``neo-Hookean``); its ``name`` when it declares none."""
+    return mat.title or mat.name
+
+
+def label(mat: Material, tex: bool = True) -> str:
+    """The material for a legend: ``Gent ($J_m$ = 30)``, ``neo-Hookean``.
+
+    Parameters
+    ----------
+    mat : Material
+        The material.
+    tex : bool
+        Parameter symbols as matplotlib TeX (else their names).
+
+    Returns
+    -------
+    str
+    """
+    p = mat.params()
+    if not p:
+        return title(mat)
+    syms = {q.name: (q.tex if tex else q.name) for q in mat.parameters}
+    inner = ", ".join(f"{syms[k]} = {number_text(v)}" for k, v in p.items())
+    return f"{title(mat)} ({inner})"
+
+
+def style(mat: Material) -> dict:
+    """Figure style ``dict(color, lw, alpha, zorder)``: the material's own, or a default
+    colour picked by its name (the same in every run) for a material that declares none."""
+    own = getattr(mat, "style", None)
+    if own:
+        return {"lw": 1.8, "alpha": 1.0, "zorder": 2.5, **own}
+    color = _PALETTE[zlib.crc32(mat.name.encode()) % len(_PALETTE)]
+    return dict(color=color, lw=1.8, alpha=1.0, zorder=2.5)
+
+
+def summary(cls) -> str:
+    """The one-line description of a material class (its docstring's first line if it
+    declares none)."""
+    doc = (cls.__doc__ or "").strip().splitlines()
+    return cls.description or (doc[0] if doc else "")
 
 
 def describe() -> list[str]:
     """Lines for ``ctrt-sim materials``: each material, its parameters and limits."""
     lines = []
-    for e in CATALOG.values():
-        lines.append(f"{e.name}: {e.models}")
-        for p in e.parameters:
+    for name in names():
+        cls = MATERIALS[name]
+        origin = "" if cls in SHIPPED else f" [from {cls.__module__}]"
+        lines.append(f"{name}: {summary(cls)}{origin}")
+        for p in cls.parameters:
             lines.append(f"    {p.name} = {p.default:g} by default ({p.allowed()}): {p.meaning}")
-        lines.append(f"    limits: {e.limits}")
+        lines.append(f"    limits: {cls.limits}")
     lines.append(
         "Write a material with its parameters as ctrt-sim prints it, e.g. "
         "'gent(J_m=20)' or 'mooney-rivlin(C01_over_C10=0.2)'; every model has the same "

@@ -14,17 +14,11 @@ _REGIONS = {
     2: ("tab:red", "region 2: folded back under the coin"),
     3: ("tab:green", "region 3: out to the held edge"),
 }
-_NAMES = {
-    "hookean": "Hookean",
-    "neo-hookean": "neo-Hookean",
-    "mooney-rivlin": "Mooney-Rivlin",
-    "gent": "Gent",
-}
 _MOUTH = dict(marker="o", ms=7, mfc="white", mec="black", mew=1.5, ls="", zorder=5, clip_on=False)
 
 
 def material_label(mat) -> str:
-    """``neo-Hookean``, ``Gent (J_m=30)``, ...: the material as the figures name it.
+    """``neo-Hookean``, ``Gent ($J_m$ = 30)``, ...: the material as the figures name it.
 
     Parameters
     ----------
@@ -35,9 +29,9 @@ def material_label(mat) -> str:
     -------
     str
     """
-    name = getattr(mat, "name", str(mat))
-    params = repr(mat)[len(name) :]
-    return _NAMES.get(name, name) + (f" {params}" if params else "")
+    from ..model.catalog import label
+
+    return label(mat)
 
 
 def _title(e) -> str:

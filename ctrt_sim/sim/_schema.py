@@ -13,8 +13,8 @@ import tomllib
 from pathlib import Path
 
 from .._checks import RTOL_RANGE, fmt, suggest
-from ..errors import SceneError
-from ..model.catalog import CATALOG
+from ..errors import CtrtError, SceneError
+from ..model.catalog import material_class
 
 MAX_OUTPUT_STEPS = 200_000
 MAX_PUSH_STEPS = 1_000
@@ -23,11 +23,8 @@ MAX_PUSH_STEPS = 1_000
 SCHEMA: dict[str, dict[str, tuple]] = {
     "scene": {"name": ("str", False, None), "description": ("str", False, None)},
     "sheet": {"r_c": ("num", True, ("open", 0.0, 1.0)), "r_m": ("num", False, ("gt", 0.0))},
-    "material": {
-        "model": ("str", False, None),
-        "C01_over_C10": ("num", False, ("ge", 0.0)),
-        "J_m": ("num", False, ("gt", 0.0)),
-    },
+    # [material]: the model's own parameters are checked by the model (model_params)
+    "material": {"model": ("str", False, None)},
     "friction": {"static": ("num", True, ("ge", 0.0)), "kinetic": ("num", False, ("ge", 0.0))},
     "slip": {"drag": ("num", True, ("gt", 0.0))},
     "push": {
@@ -51,8 +48,17 @@ SCHEMA: dict[str, dict[str, tuple]] = {
 }
 REQUIRED_TABLES = ("sheet", "friction", "push")
 SWEEP_TABLES = ("sweep", "grid", "map")
-MODEL_PARAMS = {e.name: tuple(p.name for p in e.parameters) for e in CATALOG.values()}
+MODEL_TABLE = "material"  # its other keys are the chosen model's parameters
 STEP_KEYS = ("ramp_to", "duration", "hold")
+
+
+def model_params(model: str) -> tuple[str, ...]:
+    """The parameter names of material ``model`` (empty for an unknown one), from the
+    material's own declaration: the keys ``[material]`` may have besides ``model``."""
+    try:
+        return tuple(p.name for p in material_class(model).parameters)
+    except CtrtError:
+        return ()
 
 
 class Problems:
@@ -181,6 +187,9 @@ def check_tables(raw: dict, probs: Problems) -> dict[str, dict]:
             continue
         vals[t] = {}
         for k, v in body.items():
+            if k not in SCHEMA[t] and t == MODEL_TABLE:
+                vals[t][k] = v  # a model parameter: the model checks it (scene._material)
+                continue
             if k not in SCHEMA[t]:
                 probs.add(
                     f"{t}.{k}",

@@ -16,12 +16,11 @@ from pathlib import Path
 from .._checks import R_M_DEFAULT, fmt, suggest
 from ..errors import CtrtError, SceneError
 from ..model import capstan
-from ..model.catalog import material_parameters, parse_material
+from ..model.catalog import DEFAULT, material_class, parse_material
 from ..model.equilibrium import equilibrium
-from ..model.materials import MATERIALS, Material, get_material
+from ..model.material import Material
 from ._schema import (
     MAX_OUTPUT_STEPS,
-    MODEL_PARAMS,
     Problems,
     check_kind,
     check_tables,
@@ -111,7 +110,7 @@ class Scene:
     def inputs(self) -> dict:
         """The whole normalised scene as plain data: what :func:`scene_from_dict` reads,
         defaults filled in, so a run can be reproduced from it alone."""
-        mat = {"model": self.material.name, **material_parameters(self.material)}
+        mat = {"model": self.material.name, **self.material.params()}
         d = {
             "scene": {"name": self.name},
             "sheet": {"r_c": self.r_c, "r_m": self.r_m},
@@ -157,30 +156,45 @@ def load_scene(path) -> Scene:
 
 
 def _material(vals, probs):
+    """The sheet's material from ``[material]``: ``model`` (any registered name, or a spec
+    string such as ``"gent(J_m=20)"``) and the model's own parameters, each checked
+    against the model's declaration (one problem line per key)."""
     mat_t = vals.get("material", {})
-    model = mat_t.get("model", "neo-hookean")
+    model = mat_t.get("model", DEFAULT)
     params = {k: v for k, v in mat_t.items() if k != "model"}
-    if "(" in model:  # written as ctrt-sim prints it: "gent(J_m=20)"
-        try:
+    try:
+        if "(" in model:  # written as ctrt-sim prints it: "gent(J_m=20)"
             model, inline = parse_material(model)
-        except CtrtError as e:
-            probs.add("material.model", f"material.model = {fmt(mat_t['model'])}: {e}")
-            return None
-        both = sorted(set(inline) & set(params))
-        if both:
-            probs.add("material.model", f"material.model: {', '.join(both)} given twice")
-        params = {**inline, **params}
-    if model not in MATERIALS:
-        probs.add(
-            "material.model",
-            f"material.model = {fmt(model)}: must be one of {', '.join(MATERIALS)}"
-            f"{suggest(model, MATERIALS)}",
-        )
+            both = sorted(set(inline) & set(params))
+            if both:
+                probs.add("material.model", f"material.model: {', '.join(both)} given twice")
+            params = {**inline, **params}
+        cls = material_class(model)
+    except CtrtError as e:
+        probs.add("material.model", f"material.model = {fmt(mat_t.get('model'))}: {_why(e)}")
         return None
-    bad = [k for k in params if k not in MODEL_PARAMS.get(model, ())]
-    for k in bad:
-        probs.add(f"material.{k}", f"material.{k}: not a parameter of model '{model}'")
-    return None if bad else get_material(model, **params)
+    declared = {p.name: p for p in cls.parameters}
+    checked, n0 = {}, len(probs)
+    for k, v in params.items():
+        p = declared.get(k)
+        if p is None:
+            allowed = ", ".join(declared) or "none"
+            probs.add(
+                f"material.{k}",
+                f"material.{k}: not a parameter of model '{cls.name}'{suggest(k, declared)} "
+                f"(its parameters: {allowed})",
+            )
+            continue
+        try:
+            checked[k] = p.check(v, cls.name)
+        except CtrtError:
+            probs.add(f"material.{k}", f"material.{k} = {fmt(v)}: must be {p.allowed()}")
+    return cls(**checked) if len(probs) == n0 else None
+
+
+def _why(err) -> str:
+    """An error's message without its ``key = value:`` head (the caller names the key)."""
+    return str(err).split(": ", 1)[-1]
 
 
 def _friction(vals, probs):

@@ -13,16 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model.materials import get_material
+from ..model.catalog import get_material, label
 from ..output._mpl import blank
 from .map import PAPER_MU_LATEX_AL, PAPER_RC_RANGE, MapResult
 
-_TITLES = {
-    "hookean": "Hookean (paper Eq. 5)",
-    "neo-hookean": "neo-Hookean (paper Eq. 21)",
-    "mooney-rivlin": "Mooney-Rivlin, $C_{{01}}/C_{{10}}$ = {C01_over_C10:g}",
-    "gent": "Gent, $J_m$ = {J_m:g}",
-}
 # what bounds the release tension, where a model bounds it (see the README)
 _PLATEAU = {"neo-hookean": ": release below $T_0/4$ (its plateau at large stretch)"}
 GREY, ORANGE, DARK, FAILED = "#bdbdbd", "#f6c9a3", "#555555", "#ff4d4d"
@@ -30,7 +24,7 @@ STAR = "#ff2fb0"
 
 
 def _title(model: str, params: dict) -> str:
-    return _TITLES.get(model, model).format(**params)
+    return label(get_material(model, **params))
 
 
 def _levels(res):

@@ -5,8 +5,8 @@
     [map]
     r_c = { from = 0.1, to = 0.7, num = 100 }    # or a list of values
     mu_s = { from = 0.2, to = 1.4, num = 100 }
-    materials = ["hookean", "neo-hookean", { model = "mooney-rivlin", C01_over_C10 = 0.1 },
-                 { model = "gent", J_m = 30 }]  # default: these four
+    materials = ["hookean", "gent(J_m=20)", { model = "mooney-rivlin", C01_over_C10 = 0.1 }]
+                   # names, spec strings or tables; default: every shipped model
     r_m = 1.2      # material radius of the held edge (default 1.2)
     rtol = 1e-8    # solver tolerance (default 1e-8)
     mark = [0.4, 0.6]   # optional: an (r_c, mu_s) to star and quote on every panel
@@ -20,16 +20,11 @@ from dataclasses import dataclass
 from .._checks import RTOL_RANGE, fmt
 from ..errors import CtrtError
 from ..model import capstan
-from ..model.materials import MATERIALS, get_material
-from ..sim._schema import MODEL_PARAMS
+from ..model.catalog import get_material, shipped
 from ._values import range_values
 
-DEFAULT_MATERIALS = (
-    ("hookean", {}),
-    ("neo-hookean", {}),
-    ("mooney-rivlin", {"C01_over_C10": 0.1}),
-    ("gent", {"J_m": 30.0}),
-)
+# every shipped model with its default parameters, in catalogue order
+DEFAULT_MATERIALS = tuple((m.name, m.params()) for m in shipped())
 MAP_KEYS = ("r_c", "mu_s", "materials", "r_m", "rtol", "mark")
 MAX_MAP_POINTS = 1_000_000
 
@@ -182,8 +177,8 @@ def parse_map(table, errs: list, units: dict | None) -> MapSpec | None:
 
 
 def _parse_materials(v, errs):
-    import difflib
-
+    """``map.materials`` as ``((name, params), ...)`` with every parameter filled in; each
+    entry a name, a spec string (``"gent(J_m=20)"``) or a ``{ model = ..., ... }`` table."""
     if not isinstance(v, list) or not v:
         errs.append(
             f"map.materials = {fmt(v)}: must be a non-empty list of names or "
@@ -199,35 +194,17 @@ def _parse_materials(v, errs):
             model = m.get("model")
             params = {k: x for k, x in m.items() if k != "model"}
             if not isinstance(model, str):
-                errs.append(f"{where} = {fmt(m)}: needs model = one of {', '.join(MATERIALS)}")
+                errs.append(f"{where} = {fmt(m)}: needs model = a material name")
                 continue
         else:
             errs.append(f"{where} = {fmt(m)}: must be a material name or a table")
             continue
-        if model not in MATERIALS:
-            s = difflib.get_close_matches(model, list(MATERIALS), n=1, cutoff=0.6)
-            hint = f" (did you mean '{s[0]}'?)" if s else ""
-            errs.append(f"{where} = {model!r}: must be one of {', '.join(MATERIALS)}{hint}")
+        try:
+            mat = get_material(model, **params)
+        except CtrtError as e:
+            errs.append(f"{where}: {e}")
             continue
-        for k, x in params.items():
-            if k not in MODEL_PARAMS.get(model, ()):
-                allowed = ", ".join(MODEL_PARAMS.get(model, ())) or "none"
-                errs.append(f"{where}.{k}: not a parameter of {model!r} (allowed: {allowed})")
-                break
-            if isinstance(x, bool) or not isinstance(x, (int, float)):
-                errs.append(f"{where}.{k} = {fmt(x)}: must be a number")
-                break
-        else:
-            try:
-                get_material(model, **params)
-            except CtrtError as e:
-                errs.append(f"{where}: {e}")
-                continue
-            if model == "mooney-rivlin" and not params:
-                params = {"C01_over_C10": 0.1}
-            if model == "gent" and not params:
-                params = {"J_m": 30.0}
-            out.append((model, {k: float(x) for k, x in params.items()}))
+        out.append((mat.name, mat.params()))
     labels = [material_label(*m) for m in out]
     if len(set(labels)) != len(labels):
         errs.append("map.materials: lists the same material twice")

@@ -28,8 +28,6 @@ _LABELS = {
     "push.speed": "push speed (x the base scene's)",
     "push.dt": "output step dt (s)",
     "push.start": "initial edge tension ($T_0$)",
-    "material.J_m": "Gent $J_m$",
-    "material.C01_over_C10": "Mooney-Rivlin $C_{01}/C_{10}$",
     "material.model": "material",
     "solver.rtol": "solver rtol",
 }
@@ -83,7 +81,20 @@ def _label(key: str) -> str:
         return f"push step {m.group(1)}: {m.group(2)} ({unit})"
     if key.startswith("units."):
         return key[6:].replace("_mm", " (mm)").replace("_MPa", " (MPa)")
+    if key.startswith("material."):
+        return _parameter_label(key.partition(".")[2])
     return key
+
+
+def _parameter_label(name: str) -> str:
+    """A material parameter as its models declare it: ``Gent $J_m$``."""
+    from ..model.catalog import MATERIALS
+
+    owners = [(cls, p) for cls in MATERIALS.values() for p in cls.parameters if p.name == name]
+    if not owners:
+        return name
+    titles = " / ".join(cls.title or cls.name for cls, _ in owners)
+    return f"{titles} {owners[0][1].tex}"
 
 
 def _num(s):

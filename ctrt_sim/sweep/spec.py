@@ -32,12 +32,13 @@ plot draws that parameter on a log axis). At most 10,000 values per key and 100,
 points per grid; a value may not repeat.
 
 A grid key is ``table.key`` for any key a scene accepts (``sheet.r_c``, ``sheet.r_m``,
-``friction.static``, ``friction.kinetic``, ``material.model``, ``material.J_m``,
-``material.C01_over_C10``, ``slip.drag``, ``push.dt``, ``push.start``, ``solver.rtol``,
-``units.*``), ``push.steps[i].ramp_to|duration|hold`` for one step of the base push, or
-``push.speed`` (every duration, hold and ``push.dt`` divided by it). Naming a table the
-base lacks adds it (``slip.drag`` turns on rate-dependent slip). When a point changes
-``material.model``, base material parameters the new model does not take are dropped.
+``friction.static``, ``friction.kinetic``, ``material.model``, any model's parameter
+(``material.J_m``, ``material.C01_over_C10``, ...), ``slip.drag``, ``push.dt``,
+``push.start``, ``solver.rtol``, ``units.*``), ``push.steps[i].ramp_to|duration|hold``
+for one step of the base push, or ``push.speed`` (every duration, hold and ``push.dt``
+divided by it). Naming a table the base lacks adds it (``slip.drag`` turns on
+rate-dependent slip). When a point changes ``material.model``, base material parameters
+the new model does not take are dropped.
 ``[scene]`` and ``[output]`` cannot be swept.
 
 Each point is the base scene with its values substituted and ``[output]`` removed (no
@@ -89,8 +90,8 @@ from pathlib import Path
 from .._checks import fmt as _fmt
 from .._checks import suggest as _suggest
 from ..errors import SceneError
-from ..model.materials import MATERIALS
-from ..sim._schema import MODEL_PARAMS, SCHEMA, Problems, check_kind, check_value, read_toml
+from ..model.catalog import names as material_names
+from ..sim._schema import SCHEMA, Problems, check_kind, check_value, model_params, read_toml
 from ..sim.scene import scene_from_dict
 from ._values import MAX_VALUES, range_values
 from .map_spec import parse_map
@@ -203,6 +204,9 @@ def _key_kind(key: str, base: dict, errs: list):
         "push.steps[0].ramp_to",
     ]
     t, _, k = key.partition(".")
+    if t == "material" and k in {p for m in material_names() for p in model_params(m)}:
+        return "num"  # a model's parameter (checked against the model at each point)
+    known += [f"material.{p}" for m in material_names() for p in model_params(m)]
     if t in _SKIP_TABLES:
         errs.append(
             f"{where}: [{t}] cannot be swept (each point is named after its values and"
@@ -252,10 +256,10 @@ def _grid_values(key: str, spec, kind: str, errs: list):
         elif not isinstance(v, str):
             errs.append(f"{where} = {_fmt(spec)}: every value must be a string")
             return None
-        elif key == "material.model" and v not in MATERIALS:
+        elif key == "material.model" and v.strip().lower() not in material_names():
             errs.append(
-                f"{where}: value {v!r} must be one of {', '.join(MATERIALS)}"
-                f"{_suggest(v, MATERIALS)}"
+                f"{where}: value {v!r} must be one of {', '.join(material_names())}"
+                f"{_suggest(v, material_names())}"
             )
             return None
     if kind == "num":  # 1 and 1.0 are the same point
@@ -276,7 +280,7 @@ def _check_model_params(base, keys, values, errs):
     for k in keys:
         t, _, p = k.partition(".")
         if t == "material" and p != "model":
-            if not any(p in MODEL_PARAMS.get(m, ()) for m in models):
+            if not any(p in model_params(m) for m in models):
                 errs.append(
                     f'grid."{k}": not a parameter of {" or ".join(sorted(models))}; '
                     "sweep material.model too, or change the base scene's model"
@@ -455,7 +459,7 @@ def point_scene(base: dict, keys, values, units: dict | None = None) -> dict:
         model = d["material"]["model"]
         mine = {k.partition(".")[2] for k in keys if k.startswith("material.")}
         for p in list(d["material"]):
-            if p != "model" and p not in mine and p not in MODEL_PARAMS.get(model, ()):
+            if p != "model" and p not in mine and p not in model_params(model):
                 del d["material"][p]
     if speed is not None:
         pu = d["push"]

@@ -243,7 +243,7 @@ def test_materials_gent_line_shows_over_the_neo_hookean_one():
     d = D.materials_rh_data()
     fig = F.FIGURES["extra_materials_Rh_vs_rc"][1](d)
     for ax in fig.axes:
-        gent, neo = _line(ax, r"Gent ($J_m=30$)"), _line(ax, "neo-Hookean")
+        gent, neo = _line(ax, r"Gent ($J_m$ = 30)"), _line(ax, "neo-Hookean")
         assert gent.get_zorder() > neo.get_zorder()
         assert neo.get_alpha() is not None and neo.get_alpha() <= 0.5  # a band seen through
         assert gent.get_linewidth() < neo.get_linewidth()
@@ -270,7 +270,7 @@ def test_materials_release_T_max_lines_are_on_top(release):
 def test_materials_release_curves_are_sampled_where_they_bend(release, key):
     """The drawn polygon stays within 0.003 T0 of the curve (a line width), also at the
     sharp peak of the Gent curve."""
-    mat = dict(D.materials4())[key]
+    mat = dict(D.materials())[key]
     for k, mu in enumerate(release["mus"]):
         lo = release["release"][key][k]
         x, T = lo["r_c"], lo["T_release"]

@@ -48,7 +48,7 @@ def test_the_pocket_mouth_is_marked_at_the_hole(state):
 
 def test_material_labels():
     assert material_label(cs.get_material("neo-hookean")) == "neo-Hookean"
-    assert material_label(cs.get_material("gent", J_m=30)) == "Gent (J_m=30)"
+    assert material_label(cs.get_material("gent", J_m=30)) == "Gent ($J_m$ = 30)"
 
 
 def test_an_invalid_state_says_so_and_the_title_fits(tmp_path):
