@@ -44,25 +44,6 @@ def test_simulation_result_contract(scenarios):
     assert res.columns[:3] == ["t_s", "step", "T_ext_T0"]
 
 
-def test_old_import_paths_keep_working(scenarios):
-    """The paths the README showed before the package was layered."""
-    import subprocess
-    import sys
-
-    code = (
-        "import ctrt_sim as cs\n"
-        "from ctrt_sim.batch import equilibrium_batch, release_tension_batch\n"
-        "from ctrt_sim.scene import load_scene\n"
-        "from ctrt_sim.simulate import simulate\n"
-        "assert simulate is cs.simulate and callable(cs.simulate)\n"
-        "assert load_scene is cs.load_scene\n"
-        "assert equilibrium_batch is cs.equilibrium_batch\n"
-        f"r = cs.simulate(load_scene({str(scenarios / 'below_release.toml')!r}))\n"
-        "assert not r.ejected\n"
-    )
-    subprocess.run([sys.executable, "-c", code], check=True)
-
-
 def test_version_is_one_and_the_same():
     import tomllib
     from pathlib import Path

@@ -11,6 +11,7 @@ import pytest
 from conftest import ROOT
 
 import ctrt_sim
+from ctrt_sim.sim.kinds import EventKind, StopReason
 
 PKG = ROOT / "ctrt_sim"
 # what a module may import: only modules of its own rank or lower
@@ -29,7 +30,7 @@ RANK = {
     "bench": 5,
     "cli": 6,
 }
-COMPAT = {"ctrt_sim", "ctrt_sim.simulate", "ctrt_sim.scene", "ctrt_sim.batch", "ctrt_sim.__main__"}
+COMPAT = {"ctrt_sim", "ctrt_sim.__main__"}  # the top level: it may import any layer
 MAX_LINES, MAX_FUNCTION = 500, 60
 
 
@@ -143,6 +144,101 @@ def test_no_control_flow_on_message_text():
                         and side.func.id == "str"
                     )
                     assert not is_str_call, f"{name}:{node.lineno} tests an error's text"
+
+
+STOP_TEXT = {s.value for s in StopReason}
+# stop-reason values that only a stop reason uses ("ejection" is also an event kind and
+# a summary key, "error" a sweep status): such a literal outside kinds.py is a copy
+ONLY_STOP_TEXT = STOP_TEXT - {k.value for k in EventKind} - {"error"}
+# files that still write the text (not branching on it): the stepper sets stop_reason
+# from plain strings until it writes the members; slip.py's "end" outcome note
+STILL_WRITE_TEXT = {"ctrt_sim.sim.stepper", "ctrt_sim.sim.slip"}
+
+
+def _mentions_stop_reason(node) -> bool:
+    for n in ast.walk(node):
+        if isinstance(n, ast.Name) and "stop_reason" in n.id:
+            return True
+        if isinstance(n, ast.Attribute) and n.attr == "stop_reason":
+            return True
+        if isinstance(n, ast.Constant) and n.value == "stop_reason":
+            return True
+    return False
+
+
+def _has_str(node) -> bool:
+    return any(isinstance(n, ast.Constant) and isinstance(n.value, str) for n in ast.walk(node))
+
+
+def _stop_text_branches(tree) -> list[int]:
+    """Lines that compare a stop reason with text, or test text against a stop reason's."""
+    bad = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Compare):
+            sides = [node.left, *node.comparators]
+            if any(
+                _mentions_stop_reason(a) and any(_has_str(b) for b in sides if b is not a)
+                for a in sides
+            ):
+                bad.append(node.lineno)
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            if node.func.attr in ("startswith", "endswith", "find", "index", "count"):
+                args = [a.value for a in node.args if isinstance(a, ast.Constant)]
+                prefix = any(
+                    isinstance(a, str) and len(a) >= 4 and any(t.startswith(a) for t in STOP_TEXT)
+                    for a in args
+                )
+                if _mentions_stop_reason(node.func.value) or prefix:
+                    bad.append(node.lineno)
+    return bad
+
+
+def _stop_text_literals(tree) -> list[int]:
+    """Lines with a string literal equal to a value only a stop reason has."""
+    docs = {
+        id(n.body[0].value)
+        for n in ast.walk(tree)
+        if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef)) and ast.get_docstring(n)
+    }
+    return [
+        n.lineno
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Constant) and n.value in ONLY_STOP_TEXT and id(n) not in docs
+    ]
+
+
+def test_no_control_flow_on_stop_reason_text():
+    """A run's end is read from its StopReason member, never from the words."""
+    bad = []
+    for name, src in _source().items():
+        if name == "ctrt_sim.sim.kinds":
+            continue
+        tree = ast.parse(src)
+        bad += [f"{name}:{n} branches on stop-reason text" for n in _stop_text_branches(tree)]
+        if name not in STILL_WRITE_TEXT:
+            bad += [f"{name}:{n} spells a stop reason" for n in _stop_text_literals(tree)]
+    assert not bad, bad
+
+
+def test_the_stop_reason_check_sees_what_it_forbids():
+    """The check above fails on each way of branching on the text (so it can fail)."""
+    forbidden = [
+        "if res.stop_reason.startswith('end of push'):\n    pass",
+        "ok = res.stop_reason == 'end of push'",
+        "ok = d['stop_reason'] in ('ejection', 'error')",
+        "ok = 'creeping' in stop_reason",
+        "ok = text.startswith('end of')",
+    ]
+    for src in forbidden:
+        assert _stop_text_branches(ast.parse(src)), src
+    assert _stop_text_literals(ast.parse("STOPS = {'not realizable': 'limit'}"))
+    allowed = [
+        "ok = StopReason(res.stop_reason) == StopReason.END_OF_PUSH",
+        "ok = StopReason(res.stop_reason).push_ended",
+        "ok = row['status'] == 'error'",
+    ]
+    for src in allowed:
+        assert not _stop_text_branches(ast.parse(src)), src
 
 
 def test_one_dispatch_for_hookean_vs_general():

@@ -294,7 +294,7 @@ def render_animation(res, path, fps: int = 20, dpi: int = 100) -> None:
     Parameters
     ----------
     res : Result
-        A finished run (:func:`ctrt_sim.simulate`); its solved states
+        A finished run (:func:`~ctrt_sim.sim.stepper.simulate`); its solved states
         (``res.states``) are drawn, none is solved again.
     path : str or Path
         ``.gif`` or ``.mp4``.

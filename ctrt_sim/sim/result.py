@@ -52,7 +52,7 @@ class Event:
 
 @dataclass
 class Result:
-    """Outcome of :func:`ctrt_sim.simulate`.
+    """Outcome of :func:`~ctrt_sim.sim.stepper.simulate`.
 
     Attributes
     ----------

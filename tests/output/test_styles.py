@@ -1,0 +1,94 @@
+"""Every event kind and row phase looks the same in every picture: the timeline and the
+animation take their colour, marker and words from ``ctrt_sim.sim.kinds``."""
+
+from dataclasses import replace
+
+import pytest
+from conftest import base_scene
+from matplotlib.colors import to_rgba
+from matplotlib.figure import Figure
+
+from ctrt_sim import scene_from_dict, simulate
+from ctrt_sim.output import render
+from ctrt_sim.output._render_panels import Panels
+from ctrt_sim.output._render_schedule import event_rows, schedule
+from ctrt_sim.output._render_text import banner
+from ctrt_sim.output.timeline import build_timeline, timeline_data
+from ctrt_sim.sim.kinds import EventKind, Phase
+from ctrt_sim.sim.result import Event
+
+ORANGE = to_rgba("tab:orange")
+
+
+@pytest.fixture(scope="module")
+def creep_run():
+    """A run that creeps, then slips and ejects (creep_then_runaway's sheet, a short ramp)."""
+    d = base_scene(
+        sheet={"r_c": 0.15},
+        material={"model": "mooney-rivlin", "C01_over_C10": 0.1},
+        friction={"static": 0.6},
+        push={"dt": 0.02, "steps": [{"ramp_to": 0.27, "duration": 2.7}]},
+    )
+    res = simulate(scene_from_dict(d))
+    assert {EventKind.CREEP_START, EventKind.CREEP_END} <= {e.kind for e in res.events}
+    return res
+
+
+@pytest.fixture(scope="module")
+def every_kind(creep_run):
+    """The run with one more event of every kind, each at a row of its own before the slip."""
+    rows = [r for r in creep_run.rows if r["phase"] == Phase.STICK]
+    step = len(rows) // (len(EventKind) + 1)
+    extra = [
+        Event(k, rows[j]["t_s"], rows[j]["T_ext_T0"], rows[j]["r_c"], "test")
+        for k, j in zip(EventKind, range(step, len(rows), step), strict=False)
+    ]
+    assert len(extra) == len(EventKind)
+    return replace(creep_run, events=sorted(creep_run.events + extra, key=lambda e: e.t))
+
+
+def _timeline_axes(res):
+    fig = build_timeline(timeline_data(res))
+    push = next(ax for ax in fig.axes if "T_{ext}" in ax.get_ylabel())
+    slip = next(ax for ax in fig.axes if "sliding" in ax.get_title())
+    return push, slip
+
+
+def _panels(res):
+    fig = Figure(figsize=render.SIZE)
+    return Panels(
+        fig, (render.RECTS["push"], render.RECTS["mu"]), res, event_rows(res.rows, res.events)
+    )
+
+
+def test_every_event_kind_has_one_style_in_the_timeline_and_the_animation(every_kind):
+    push, _ = _timeline_axes(every_kind)
+    numbers = {t.get_text(): t.get_color() for t in push.texts}
+    vlines = {to_rgba(ln.get_color()) for ln in push.lines if ln.get_linestyle() == "--"}
+    panels = _panels(every_kind)
+    for i, ev in enumerate(every_kind.events):
+        want = to_rgba(ev.kind.color)
+        assert to_rgba(numbers[str(i + 1)]) == want, ev.kind  # the timeline's number
+        assert to_rgba(panels.ev_marks[i].get_color()) == want, ev.kind  # the animation's mark
+        assert panels.ev_marks[i].get_marker() == ev.kind.marker, ev.kind
+        assert to_rgba(panels.ev_lines[i].get_color()) == want, ev.kind
+    assert vlines == {to_rgba(k.color) for k in EventKind}
+    panels.update(len(every_kind.rows) - 1)
+    shown = " + ".join(lab.get_text() for lab in panels.ev_labels)
+    assert all(k.label in shown for k in EventKind), shown
+
+
+def test_creep_is_orange_in_the_timeline_and_the_animation(creep_run):
+    push, slip = _timeline_axes(creep_run)
+    creep = [i for i, e in enumerate(creep_run.events) if e.kind == EventKind.CREEP_START]
+    numbers = {t.get_text(): t.get_color() for t in push.texts}
+    panels = _panels(creep_run)
+    for i in creep:
+        assert to_rgba(numbers[str(i + 1)]) == ORANGE  # grey before kinds.py
+        assert to_rgba(panels.ev_marks[i].get_color()) == ORANGE
+    points = {ln.get_label(): to_rgba(ln.get_color()) for ln in slip.lines}
+    assert points[r"$\mu_c$ while creeping"] == ORANGE == to_rgba(panels.mu_cr.get_color())
+    assert points[r"$\mu_c$ while slipping"] == to_rgba(panels.mu_sl.get_color())
+    assert to_rgba(panels.mu_st.get_color()) == to_rgba(Phase.STICK.color)
+    frames = [f for f in schedule(creep_run.rows, 20) if f.kind == "creep"]
+    assert frames and all(to_rgba(banner(f, creep_run, False, False)[1]) == ORANGE for f in frames)
