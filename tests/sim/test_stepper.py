@@ -222,12 +222,17 @@ def test_units_columns_only_with_units(scenarios):
     assert "edge_force_N" not in run().columns
 
 
+HEAVY = ("matplotlib", "sksundae", "imageio", "ctrt_sim.output.render", "ctrt_sim.sim.slip")
+
+
 def test_plain_scene_imports_no_renderer_and_no_dae_solver():
+    import importlib.util
+
+    assert all(importlib.util.find_spec(m) for m in HEAVY)  # each name is a real module
     code = (
         "import sys; from ctrt_sim import load_scene, simulate;"
         f"simulate(load_scene(r'{ROOT / 'scenarios' / 'below_release.toml'}'));"
-        "bad = [m for m in ('matplotlib', 'sksundae', 'imageio', 'ctrt_sim.render',"
-        " 'ctrt_sim.slip') if m in sys.modules]; print(bad); assert not bad, bad"
+        f"bad = [m for m in {HEAVY!r} if m in sys.modules]; print(bad); assert not bad, bad"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
 
