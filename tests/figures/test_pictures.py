@@ -239,6 +239,7 @@ def _line(ax, label):
     return next(ln for ln in ax.lines if ln.get_label() == label)
 
 
+@pytest.mark.slow
 def test_materials_gent_line_shows_over_the_neo_hookean_one():
     d = D.materials_rh_data()
     fig = F.FIGURES["extra_materials_Rh_vs_rc"][1](d)
@@ -256,6 +257,7 @@ def release():
     return D.materials_release_data()
 
 
+@pytest.mark.slow
 def test_materials_release_T_max_lines_are_on_top(release):
     fig = F.FIGURES["extra_materials_release"][1](release)
     for ax in fig.axes:
@@ -266,6 +268,7 @@ def test_materials_release_T_max_lines_are_on_top(release):
     texts_inside_figure(fig)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("key", ["gent", "mooney-rivlin", "neo-hookean"])
 def test_materials_release_curves_are_sampled_where_they_bend(release, key):
     """The drawn polygon stays within 0.003 T0 of the curve (a line width), also at the

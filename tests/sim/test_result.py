@@ -19,6 +19,7 @@ def runs():
     return {p.stem: simulate(load_scene(p)) for p in SHIPPED}
 
 
+@pytest.mark.slow
 def test_every_csv_cell_of_every_shipped_scene_is_a_number(runs, tmp_path):
     for name, res in runs.items():
         path = tmp_path / f"{name}.csv"
@@ -35,6 +36,7 @@ def test_every_csv_cell_of_every_shipped_scene_is_a_number(runs, tmp_path):
                     assert "np." not in v, (name, k, v)
 
 
+@pytest.mark.slow
 def test_the_summary_echoes_every_input_and_reproduces_the_run(runs):
     for name, res in runs.items():
         s = json.loads(summary_json(res))

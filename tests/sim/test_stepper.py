@@ -130,6 +130,7 @@ def test_where_mu_c_rises_slip_feeds_itself_to_ejection(which, u, margin, drop):
     assert all(b > a for a, b in zip(mus, mus[1:], strict=False))
 
 
+@pytest.mark.slow
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(which=st.sampled_from(sorted(FALLING)), u=st.floats(0.0, 1.0), creep=st.booleans())
 def test_where_mu_c_falls_the_rubber_resticks_or_creeps(which, u, creep):
@@ -371,6 +372,7 @@ def test_events_do_not_depend_on_the_output_step(steps, start):
             assert a.r_c == pytest.approx(b.r_c, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_creep_events_do_not_depend_on_the_output_step():
     steps = [{"ramp_to": 0.19, "duration": 1.9}, {"hold": 0.3}, {"ramp_to": 0.27, "duration": 0.8}]
     a, b = (

@@ -99,6 +99,7 @@ def test_rim_radius_matches_the_equilibrium_object():
             assert m["R_rim"][0, j] == pytest.approx(R[0, j], rel=1e-12)
 
 
+@pytest.mark.slow
 def test_map_from_a_sweep_file_writes_png_and_csv(tmp_path, capsys):
     p = write(
         tmp_path,

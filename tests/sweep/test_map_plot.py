@@ -36,6 +36,7 @@ def _labels(ax):
     return [t for c in ax.collections if isinstance(c, ContourSet) for t in c.labelTexts]
 
 
+@pytest.mark.slow
 def test_contour_labels_are_inside_and_apart(result):
     fig = map_figure(result)
     fig.canvas.draw()
@@ -71,6 +72,7 @@ def test_neo_hookean_panel_states_its_tension_limit(result):
     assert float(T[T == T].max()) < 0.25  # what the title says
 
 
+@pytest.mark.slow
 def test_plot_map_writes_a_png(result, tmp_path):
     plot_map(result, tmp_path / "map.png")
     assert (tmp_path / "map.png").read_bytes()[:4] == b"\x89PNG"
