@@ -20,7 +20,6 @@ goal is only reported).
 
 from __future__ import annotations
 
-import math
 import statistics
 import subprocess
 import sys
@@ -379,8 +378,3 @@ def goal_map(quick: bool) -> list[dict]:
             )
         )
     return rows
-
-
-def ratio_ok(x) -> bool:
-    """A finite positive number (what every ratio in the goal table must be)."""
-    return isinstance(x, float) and math.isfinite(x) and x > 0

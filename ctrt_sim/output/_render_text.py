@@ -63,7 +63,11 @@ def banner(frame, res, after_restick: bool, back: bool, now: str = "") -> tuple[
         txt = "THROUGH THE RUBBER: the coin lies in the cup"
     else:
         stop = StopReason(res.stop_reason)
-        txt = END_BANNER.get(stop) or f"RUN STOPPED ({stop.label}): the last state solved"
+        txt = (
+            END_BANNER[stop]
+            if stop.push_ended
+            else f"RUN STOPPED ({stop.label}): the last state solved"
+        )
     return txt, PHASE_COLOR[k]
 
 

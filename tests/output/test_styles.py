@@ -11,10 +11,10 @@ from matplotlib.figure import Figure
 from ctrt_sim import scene_from_dict, simulate
 from ctrt_sim.output import render
 from ctrt_sim.output._render_panels import Panels
-from ctrt_sim.output._render_schedule import event_rows, schedule
-from ctrt_sim.output._render_text import banner
+from ctrt_sim.output._render_schedule import Frame, event_rows, schedule
+from ctrt_sim.output._render_text import END_BANNER, banner
 from ctrt_sim.output.timeline import build_timeline, timeline_data
-from ctrt_sim.sim.kinds import EventKind, Phase
+from ctrt_sim.sim.kinds import EventKind, Phase, StopReason
 from ctrt_sim.sim.result import Event
 
 ORANGE = to_rgba("tab:orange")
@@ -92,3 +92,18 @@ def test_creep_is_orange_in_the_timeline_and_the_animation(creep_run):
     assert to_rgba(panels.mu_st.get_color()) == to_rgba(Phase.STICK.color)
     frames = [f for f in schedule(creep_run.rows, 20) if f.kind == "creep"]
     assert frames and all(to_rgba(banner(f, creep_run, False, False)[1]) == ORANGE for f in frames)
+
+
+def test_the_last_frame_says_why_the_run_stopped(creep_run):
+    """Each stop reason has a banner of its own, read from the member (never from its text)."""
+    end = Frame(None, "end", 1.0, None)
+    seen = set()
+    for stop in StopReason:
+        held = replace(creep_run, events=[], stop_reason=stop.value)  # plain text, as written
+        txt, _ = banner(end, held, False, False)
+        if stop.push_ended:
+            assert txt == END_BANNER[stop], stop
+        else:
+            assert txt == f"RUN STOPPED ({stop.label}): the last state solved", stop
+        seen.add(txt)
+    assert len(seen) == len(StopReason)  # creeping and slipping used to share one banner
