@@ -16,8 +16,8 @@ from .._checks import R_M_DEFAULT
 from ..errors import CtrtError, NoEquilibriumError
 from ..model._roots import brent
 from ..model.batch import equilibrium_batch, fold_family, release_tension_batch
+from ..model.catalog import get_material
 from ..model.equilibrium import T_max, equilibrium
-from ..model.materials import get_material
 
 
 def _tmax_or_nan(r_c, material, r_m):

@@ -13,8 +13,8 @@ import numpy as np
 
 from .._checks import check_r_m, check_rtol
 from ..errors import InputError
+from .catalog import get_material
 from .equilibrium import solver_for
-from .materials import get_material
 
 
 def _inputs(material, r_m, rtol, r_c, x, name):

@@ -271,11 +271,6 @@ def get_material(material: str | Material = DEFAULT, **params) -> Material:
     return material_class(name)(**checked)
 
 
-def material_parameters(mat: Material) -> dict:
-    """The parameters of a material object, ``{name: value}`` (empty for none)."""
-    return mat.params()
-
-
 def shipped() -> list[Material]:
     """One material of each shipped model, with its default parameters, in catalogue
     order: what the figures and the default map compare."""

@@ -34,8 +34,8 @@ import numpy as np
 from ..errors import CtrtError, NoEquilibriumError, SolverError
 from ..model import capstan
 from ..model.batch import release_tension_batch, rim_radius_batch
+from ..model.catalog import get_material
 from ..model.equilibrium import release_state, rest_friction
-from ..model.materials import get_material
 from .map_spec import DEFAULT_MATERIALS, MapSpec, material_label  # noqa: F401 (re-exported)
 
 PAPER_RC_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"

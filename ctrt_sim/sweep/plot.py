@@ -90,11 +90,12 @@ def _parameter_label(name: str) -> str:
     """A material parameter as its models declare it: ``Gent $J_m$``."""
     from ..model.catalog import MATERIALS
 
-    owners = [(cls, p) for cls in MATERIALS.values() for p in cls.parameters if p.name == name]
+    owners = {cls: {p.name: p for p in cls.parameters}.get(name) for cls in MATERIALS.values()}
+    owners = {cls: p for cls, p in owners.items() if p is not None}
     if not owners:
         return name
-    titles = " / ".join(cls.title or cls.name for cls, _ in owners)
-    return f"{titles} {owners[0][1].tex}"
+    titles = " / ".join(cls.title or cls.name for cls in owners)
+    return f"{titles} {next(iter(owners.values())).tex}"
 
 
 def _num(s):

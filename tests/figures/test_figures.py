@@ -226,7 +226,7 @@ def _check_figure(fig, name):
         assert ax.get_ylabel(), f"{name}: no y label"
         if ax.get_legend() is None:  # a panel may share the legend of its neighbour
             own = {ln.get_label() for ln in lines if not ln.get_label().startswith("_")}
-            shown = {t.get_text() for a in axes if a.get_legend() for t in a.get_legend().texts}
+            shown = {t.get_text() for a in fig.axes if a.get_legend() for t in a.get_legend().texts}
             assert own and own <= shown, f"{name}: no legend for {ax.get_title()!r}"
     assert any(ax.get_xlabel() for ax in axes), f"{name}: no x label"
     captions = [t.get_text() for t in fig.texts]

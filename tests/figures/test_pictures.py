@@ -263,7 +263,8 @@ def test_materials_release_T_max_lines_are_on_top(release):
     for ax in fig.axes:
         dotted = [ln for ln in ax.lines if ln.get_linestyle() == ":" and len(ln.get_xdata())]
         solid = [ln for ln in ax.lines if ln.get_linestyle() == "-" and len(ln.get_xdata())]
-        assert len(dotted) == 4 and len(solid) == 4
+        n = len(cs.model.catalog.shipped())
+        assert len(dotted) == n and len(solid) == n
         assert min(ln.get_zorder() for ln in dotted) > max(ln.get_zorder() for ln in solid)
     texts_inside_figure(fig)
 

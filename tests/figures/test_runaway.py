@@ -6,6 +6,7 @@ import pytest
 
 import ctrt_sim as cs
 from ctrt_sim.figures.runaway import build_runaway, runaway_data, slope_map
+from ctrt_sim.model.catalog import shipped
 
 
 @pytest.fixture(scope="module")
@@ -46,5 +47,8 @@ def test_the_map_sign_agrees_with_scalar_solves():
 
 def test_the_figure_draws(data):
     fig = build_runaway(data)
-    assert len(fig.axes) == 4
-    assert all(ax.get_xlabel() or ax.get_ylabel() or ax.get_title() for ax in fig.axes)
+    n = len(data["panels"])
+    assert n == len(shipped()) and len(fig.axes) == n + n % 2  # a spare panel: the legend
+    assert all(
+        ax.get_xlabel() or ax.get_ylabel() or ax.get_title() or ax.get_legend() for ax in fig.axes
+    )

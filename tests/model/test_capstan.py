@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ctrt_sim.model import capstan, hookean
-from ctrt_sim.model.materials import get_material
+from ctrt_sim.model.catalog import get_material
 
 
 def test_mu_c_is_the_capstan_ratio():

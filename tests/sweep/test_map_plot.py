@@ -42,7 +42,7 @@ def test_contour_labels_are_inside_and_apart(result):
     fig.canvas.draw()
     r = fig.canvas.get_renderer()
     panels = [ax for ax in fig.axes if ax.get_title()]
-    assert len(panels) == 4
+    assert len(panels) == len(result.spec.materials)
     for ax in panels:
         labels = _labels(ax)
         assert labels, ax.get_title()
