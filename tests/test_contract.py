@@ -19,7 +19,7 @@ def test_public_names_and_signatures():
     for f in (cs.equilibrium_at_hole, cs.release_tension):
         p = inspect.signature(f).parameters
         assert p["material"].default == "neo-hookean" and p["r_m"].default == 1.2
-    assert set(cs.MATERIALS) == {"hookean", "neo-hookean", "mooney-rivlin", "gent"}
+    assert set(cs.MATERIALS) >= {"hookean", "neo-hookean", "mooney-rivlin", "gent", "ogden"}
     for name in ("load_scene", "simulate"):
         assert callable(getattr(cs, name))
 

@@ -1,4 +1,4 @@
-"""The shipped materials: Hookean, neo-Hookean, Mooney-Rivlin and Gent.
+"""The shipped materials: Hookean, neo-Hookean, Mooney-Rivlin, Gent and one-term Ogden.
 
 Each class declares itself (name, description, parameters, limits, title,
 style; see :class:`~ctrt_sim.model.material.Material`) and gives ``W`` and its
@@ -155,7 +155,59 @@ class Gent(InvariantMaterial):
         return 0.5 / x, 0.0, 0.5 / (self.J_m * x * x), 0.0, 0.0
 
 
-SHIPPED: tuple[type[Material], ...] = (Hookean, NeoHookean, MooneyRivlin, Gent)
+class Ogden(Material):
+    """One-term Ogden: ``W = (2/alpha^2)(l1^alpha + l2^alpha + l3^alpha - 3)`` (G = 1).
+
+    ``l3 = 1/(l1 l2)``; ``alpha = 2`` is neo-Hookean, a larger ``alpha`` stiffens at
+    strong stretch. With ``p = 2/alpha``:
+    ``W_1 = p (l1^(alpha-1) - l1^(-alpha-1) l2^-alpha)``,
+    ``W_11 = p ((alpha-1) l1^(alpha-2) + (alpha+1) l1^(-alpha-2) l2^-alpha)``,
+    ``W_12 = 2 l1^(-alpha-1) l2^(-alpha-1)`` (``W_2``, ``W_22`` by symmetry). The
+    tension-free radial stretch at the hole is ``l1 = l2^(-1/2)`` for every ``alpha``.
+    """
+
+    name = "ogden"
+    title = "Ogden"
+    description = "one-term Ogden, W = (2G/alpha^2)(l1^alpha + l2^alpha + l3^alpha - 3)"
+    parameters = (
+        Parameter(
+            "alpha",
+            default=3.0,
+            low=2.0,
+            high=6.0,
+            meaning="Ogden exponent (2: neo-Hookean; larger: stiffer at strong stretch)",
+            symbol=r"$\alpha$",
+        ),
+    )
+    limits = (
+        "alpha in [2, 6]: below 2 the edge tension peaks before the fold vanishes (a snap "
+        "that T_max does not describe); above 6 the energy grows too steeply to integrate "
+        "at strong stretch"
+    )
+    style = dict(color="tab:purple", lw=1.6, alpha=1.0, zorder=3.2)
+
+    def W(self, a, b):
+        al = self.alpha
+        return 2.0 / (al * al) * (a**al + b**al + (a * b) ** -al - 3.0)
+
+    def derivs(self, a, b):
+        al, p = self.alpha, 2.0 / self.alpha
+        c = (a * b) ** -al  # l3^alpha
+        return (
+            p * (a ** (al - 1.0) - c / a),
+            p * (b ** (al - 1.0) - c / b),
+            p * ((al - 1.0) * a ** (al - 2.0) + (al + 1.0) * c / (a * a)),
+            2.0 * c / (a * b),
+        )
+
+    def l1_free(self, b):
+        return b**-0.5
+
+    def l1_free_vec(self, b):
+        return b**-0.5
+
+
+SHIPPED: tuple[type[Material], ...] = (Hookean, NeoHookean, MooneyRivlin, Gent, Ogden)
 
 
 def __getattr__(name):  # get_material lives in the catalogue (it knows every material)
