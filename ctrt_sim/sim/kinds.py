@@ -65,6 +65,12 @@ class StopReason(_Styled):
     EJECTION = "ejection", "the coin was ejected", "ejected", "black"
     NOT_REALIZABLE = "not realizable", "the model's limit was reached", "model limit", "tab:gray"
     ERROR = "error", "a solve failed", "solve failed", "tab:red"
+    INTERRUPTED = (
+        "interrupted",
+        "interrupted (Ctrl-C or a termination signal): the run did not finish",
+        "interrupted",
+        "tab:red",
+    )
 
     @property
     def push_ended(self) -> bool:
