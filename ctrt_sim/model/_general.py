@@ -7,10 +7,12 @@ vanishes). ``(r_c, T_ext)`` is a one-dimensional root in ``q``
 (:mod:`ctrt_sim.model._qroot`);
 the release state ``mu_c = mu_s`` needs region 2 alone. Every root finder keeps
 what it integrated at its last iterate, so the returned state costs no extra
-integration. ``T_max(r_c)`` is cached per material, ``r_c``, ``r_m`` and tolerance,
-and a solve given ``q_guess`` (a step along a path) starts from what the previous
-solves on the same curve left (:class:`~ctrt_sim.model._qroot.Curve`): one
-integration of each region per step is typical.
+integration. ``T_max(r_c)`` (a pure function) is cached per material, ``r_c``,
+``r_m`` and tolerance. A solve given a ``warm`` store (a dict owned by the caller,
+e.g. one simulation's :class:`~ctrt_sim.sim._sheet.Sheet`) starts from what the
+previous solves on the same curve left (:class:`~ctrt_sim.model._qroot.Curve`):
+one integration of each region per step is typical. Nothing that can change a
+result is kept by the process: two runs in one process give identical numbers.
 Arrays of states go to :mod:`ctrt_sim.model._general_batch`.
 """
 
@@ -77,17 +79,13 @@ def _tmax_cached(key: _MatKey, r_c: float, r_m: float, irt: float) -> float:
     return key.mat.T_radial(a_m, b_m)
 
 
-# What the solves on each curve T_ext(q) (material, r_c, r_m, rtol) leave for the next:
-# a warm start (``q_guess`` given: the caller steps along a path) begins from it.
-_CURVES: dict = {}
-CURVES_KEPT = 256
+CURVES_KEPT = 256  # curves a warm store keeps (it is emptied when full)
 
 
 def clear_caches() -> None:
-    """Forget the cached ``T_max`` values and what earlier solves left on each curve (so
-    that the next solve costs what a single call costs; for benchmarks)."""
+    """Forget the cached ``T_max`` values (so that the next solve costs what a single
+    call costs; for benchmarks). Warm stores belong to their callers."""
     _tmax_cached.cache_clear()
-    _CURVES.clear()
 
 
 class Shooting:
@@ -149,15 +147,20 @@ class Shooting:
     def at_q(self, mat, r_c, q, r_m, rtol):
         return self.state(mat, r_c, q, r_m, rtol)
 
-    def at_tension(self, mat, r_c, T_ext, r_m, rtol, q_guess=None):
+    def at_tension(self, mat, r_c, T_ext, r_m, rtol, q_guess=None, warm=None):
         self.check_rim(mat, r_c, r_m, rtol)
         if T_ext == 0.0:
             return self.state(mat, r_c, 1.0, r_m, rtol, T_ext=0.0)
-        q, pre = self._solve_q(mat, r_c, T_ext, r_m, rtol, q_guess)
+        q, pre = self._solve_q(mat, r_c, T_ext, r_m, rtol, q_guess, warm)
         return self.state(mat, r_c, q, r_m, rtol, T_ext=T_ext, pre=pre)
 
-    def _solve_q(self, mat, r_c, T_ext, r_m, rtol, q_guess=None):
-        """Hole stretch ``q`` with edge tension ``T_ext``, and ``(r_h, N_c)`` there."""
+    def _solve_q(self, mat, r_c, T_ext, r_m, rtol, q_guess=None, warm=None):
+        """Hole stretch ``q`` with edge tension ``T_ext``, and ``(r_h, N_c)`` there.
+
+        ``warm`` (a dict, the caller's) maps each curve ``(material, r_c, r_m, rtol)`` to
+        its :class:`Curve`; with ``q_guess`` the solve starts from it, and every solve
+        given it leaves its points there. Without it the solve depends on its
+        arguments alone."""
         tmax = self._tmax(mat, r_c, r_m, max(rtol, T_MAX_COARSE / INT_RTOL_FACTOR))
         if T_ext > tmax * (1.0 - NEAR_T_MAX):
             tmax = self._tmax(mat, r_c, r_m, rtol)
@@ -169,13 +172,15 @@ class Shooting:
         gain = TIGHTEN_GAIN * (tmax - T_ext) / tmax
         irt = int_rtol(rtol) * max(TIGHTEN_FLOOR, min(1.0, gain))
         root = QRoot(mat, r_c, r_m, T_ext, tmax, irt)
+        if warm is None:
+            return root.solve(q_guess, None)
         key = (_MatKey(mat), r_c, r_m, rtol)
-        curve = _CURVES.get(key)
+        curve = warm.get(key)
         q, pre = root.solve(q_guess, curve if q_guess is not None else None)
         if curve is None:
-            if len(_CURVES) >= CURVES_KEPT:
-                _CURVES.clear()
-            curve = _CURVES[key] = Curve()
+            if len(warm) >= CURVES_KEPT:
+                warm.clear()
+            curve = warm[key] = Curve()
         curve.remember(root, T_ext, q)
         return q, pre
 

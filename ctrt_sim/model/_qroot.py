@@ -10,6 +10,7 @@ and mostly cheap evaluations; :class:`Curve` is what solves on one curve (a mate
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from . import shooting as sh
 from ._roots import brent
@@ -37,6 +38,36 @@ FTOL_FACTOR = 1.0  # done when |T_ext(q) - T| <= FTOL_FACTOR * tolerance * T
 CURVE_POINTS = 2  # full-tolerance points a curve keeps from its last solve
 CURVE_PATH = 3  # solved (T, q) a curve keeps, for extrapolating along a path
 GUESS_MOVED = 0.1  # a guess this close to the last state (relative to the step) is none
+
+
+class Region2(NamedTuple):
+    """What a region-2 integration gives a state: the hole ``r_h`` (coin radii) and the
+    radial stress measure ``N_c`` under the coin's edge."""
+
+    r_h: float
+    N_c: float
+
+
+class Point(NamedTuple):
+    """One evaluation of the root: ``psi``, ``F(psi)``, the error ``bound`` of its
+    ``T_ext`` (T0), its residual ``g = T_ext(q) - T`` (T0) and its region-2 result
+    ``pre`` (None for the exact rest point)."""
+
+    psi: float
+    f: float
+    bound: float
+    g: float
+    pre: Region2 | None
+
+
+class Fine(NamedTuple):
+    """A full-tolerance evaluation a :class:`Curve` keeps: ``q``, ``T_ext(q)`` (T0), its
+    error ``bound`` (T0) and its region-2 result ``pre``."""
+
+    q: float
+    T: float
+    bound: float
+    pre: Region2
 
 
 class Curve:
@@ -84,7 +115,7 @@ class QRoot:
         self.lo, self.hi = (PSI_FAR, self.f_far), (0.0, -self.lyt)  # F(lo) < 0 < F(hi)
         self.slope, self.fine = None, []
         # (psi, F, error bound, residual, (r_h, N_c)); the first is rest, exactly
-        self.pts = [(0.0, -self.lyt, 0.0, -T, None)]
+        self.pts = [Point(0.0, -self.lyt, 0.0, -T, None)]
 
     def q_of(self, psi):
         return 1.0 - math.expm1(psi) * (self.L - 1.0)
@@ -97,7 +128,7 @@ class QRoot:
         q = self.q_of(psi)
         Tq, r_h, N_c = sh.T_ext_of(self.mat, q, self.r_c, self.r_m, tol)
         y = min(Tq / self.tmax, Y_MAX)
-        return q, Tq - self.T, math.log1p(-y) - self.lyt, (r_h, N_c)
+        return q, Tq - self.T, math.log1p(-y) - self.lyt, Region2(r_h, N_c)
 
     def start(self, q_guess, known=False):
         """First iterate and its tolerance: the guess, or the cold-start model. A guess
@@ -137,7 +168,7 @@ class QRoot:
         for _ in range(FALLBACK_AFTER):
             q, g, f, pre = self.F(psi, tol)
             if tol == self.irt:
-                self.fine.append((q, g + self.T, tol * self.T, pre))
+                self.fine.append(Fine(q, g + self.T, tol * self.T, pre))
                 if abs(g) <= self.ftol:
                     return q, pre
             new = self.take(psi, f, tol * self.T, g, pre)
@@ -147,7 +178,7 @@ class QRoot:
                 done = self.interpolate(self.pts[-3:], new)
                 if done is not None:
                     return done
-            psi, tol = new, self.next_tol(tol, g, self.pts[-2][3])
+            psi, tol = new, self.next_tol(tol, g, self.pts[-2].g)
         return self.fallback()
 
     def recall(self, curve):
@@ -175,7 +206,7 @@ class QRoot:
             x = _lagrange(path, self.lyt)
             if self.lo[0] < x < self.hi[0]:
                 return x
-        last = self.pts[-1][0]
+        last = self.pts[-1].psi
         newton = self.next_from(self.pts[-1])
         return newton if abs(psi - last) < GUESS_MOVED * abs(newton - last) else psi
 
@@ -187,16 +218,16 @@ class QRoot:
         T_ext(q))`` in ``F``, large near ``T_max``."""
         if abs(g) > ERR_BOUND * bound:
             self.lo, self.hi = ((psi, f), self.hi) if f < 0.0 else (self.lo, (psi, f))
-        p0, f0, b0, g0, _ = self.pts[-1]
-        noise = [self.f_noise(p[2], p[3]) for p in self.pts[-2:]] + [self.f_noise(bound, g)]
+        p0, f0 = self.pts[-1].psi, self.pts[-1].f
+        noise = [self.f_noise(p.bound, p.g) for p in self.pts[-2:]] + [self.f_noise(bound, g)]
         trusted = abs(f - f0) > SLOPE_TRUST * (noise[-1] + noise[-2]) and psi != p0
         if trusted:
             self.slope = (f - f0) / (psi - p0)
             if len(self.pts) == 1 and psi < 0.0:  # from rest: the model's local slope
                 self.slope = self.model_slope(psi, f)
-        self.pts.append((psi, f, bound, g, pre))
+        self.pts.append(Point(psi, f, bound, g, pre))
         if trusted and len(self.pts) >= 3:
-            pa, fa = self.pts[-3][:2]
+            pa, fa = self.pts[-3].psi, self.pts[-3].f
             if min(abs(fa - f0), abs(fa - f)) > SLOPE_TRUST * (noise[0] + max(noise[1:])):
                 x = _inverse_quadratic(((fa, pa), (f0, p0), (f, psi)))
                 if self.lo[0] < x < self.hi[0]:
@@ -216,7 +247,7 @@ class QRoot:
 
     def next_from(self, point):
         """The Newton step from ``point`` with the current slope, kept inside the bracket."""
-        psi, f = point[:2]
+        psi, f = point.psi, point.f
         new = psi - f / self.slope if self.slope else math.nan
         if not self.lo[0] < new < self.hi[0]:  # outside the bracket: regula falsi / bisection
             new = _inside(self.lo, self.hi)
@@ -227,22 +258,22 @@ class QRoot:
         quadratics through the last three say that neither the residual there nor the
         interpolated ``ln r_h``, ``ln N_c`` are off by more than the tolerance (and the
         older point's error, weighted by its share, is not either); else None."""
-        if len(pts) < 3 or any(p[4] is None or p[4][1] <= 0.0 for p in pts):
+        if len(pts) < 3 or any(p.pre is None or p.pre.N_c <= 0.0 for p in pts):
             return None
-        psis = [p[0] for p in pts]
+        psis = [p.psi for p in pts]
         if len(set(psis)) < 3:
             return None
         w = (new - psis[2]) / (psis[1] - psis[2])  # the older point's share
         bend = (new - psis[2]) * (new - psis[1])  # times a second divided difference
-        f_new = pts[2][1] + (new - psis[2]) * _dd(psis[1:], [p[1] for p in pts[1:]])
-        f_new += bend * _dd2(psis, [p[1] for p in pts])
-        if (self.tmax - self.T) * abs(f_new) + abs(w) * pts[1][2] > INTERP_SAFETY * self.ftol:
+        fs = [p.f for p in pts]
+        f_new = fs[2] + (new - psis[2]) * _dd(psis[1:], fs[1:]) + bend * _dd2(psis, fs)
+        if (self.tmax - self.T) * abs(f_new) + abs(w) * pts[1].bound > INTERP_SAFETY * self.ftol:
             return None
-        logs = [[math.log(p[4][k]) for p in pts] for k in (0, 1)]  # ln r_h, ln N_c
+        logs = [[math.log(p.pre.r_h) for p in pts], [math.log(p.pre.N_c) for p in pts]]
         if any(abs(bend * _dd2(psis, v)) > INTERP_SAFETY * self.irt for v in logs):
             return None
         r_h, N_c = (math.exp(v[2] + w * (v[1] - v[2])) for v in logs)
-        return self.q_of(new), (r_h, N_c)
+        return self.q_of(new), Region2(r_h, N_c)
 
     def fallback(self):
         """Brent on ``psi`` at full tolerance over the whole bracket (met where ``T`` is

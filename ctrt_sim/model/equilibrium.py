@@ -94,6 +94,7 @@ def equilibrium(
     r_m: float = 1.2,
     rtol: float = 1e-8,
     q_guess: float | None = None,
+    warm: dict | None = None,
 ) -> Equilibrium:
     """Equilibrium for a stretch on the coin ``r_c`` and an edge tension ``T_ext``.
 
@@ -114,6 +115,11 @@ def equilibrium(
         Relative tolerance of ``r_h``, ``R_h`` and ``mu_c``, in ``[1e-12, 1e-2]``.
     q_guess : float, optional
         A previous ``R_h/r_h`` to start from when stepping along a path.
+    warm : dict, optional
+        The caller's store of what earlier solves on each curve left (start empty, keep
+        it for one path, e.g. one simulation): with ``q_guess`` a solve starts from it.
+        Nothing is kept between calls without it (the result depends on the arguments
+        alone). Ignored by the closed-form (Hookean) solver.
 
     Returns
     -------
@@ -132,7 +138,8 @@ def equilibrium(
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     T_ext = number("T_ext", T_ext, 0.0, None, lo_open=False)
-    return _guard(lambda: solver.at_tension(mat, r_c, T_ext, r_m, rtol, q_guess))
+    kw = {} if warm is None or mat.solver != "shooting" else {"warm": warm}
+    return _guard(lambda: solver.at_tension(mat, r_c, T_ext, r_m, rtol, q_guess, **kw))
 
 
 def equilibrium_at_hole(

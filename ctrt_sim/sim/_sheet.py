@@ -3,6 +3,14 @@
 A thin layer over :mod:`ctrt_sim.model.equilibrium` that fixes the material,
 ``r_m`` and ``rtol`` of a scene, caches ``T_max(r_c)`` and says "no fold" the
 way the slip functions want it (``mu_c = inf``). Units: coin radii, T0.
+
+Every cache that can change a result belongs to the run: the Sheet owns the warm
+store of its path (what the solves on each curve left, passed down as
+``equilibrium(..., warm=...)``), so two runs of a scene in one process, or in two,
+give identical numbers. ``mu_c`` along ``r_c`` is scanned one scalar solve per point:
+measured on the shipped scenes, the batch solver is 10-35 times slower for these
+scans of ~24 states at different ``r_c`` (and it is not the same function to the last
+digits).
 """
 
 from __future__ import annotations
@@ -16,7 +24,6 @@ from ..model.state import make_state
 from . import cascade
 
 LIMIT_BISECTIONS = 60
-BATCH_SCANS = False  # scans of ~24 states: the scalar solver is as fast as the batch one
 
 
 class Sheet:
@@ -26,10 +33,13 @@ class Sheet:
         self.kw = dict(material=scene.material, r_m=scene.r_m, rtol=scene.rtol)
         self.material = scene.material
         self._tmax: dict[float, float] = {}
+        self.warm: dict = {}  # this run's warm starts (what each curve's solves left)
+        self.tie = cascade.mu_tie(scene.rtol, scene.mu_k)  # mu_c values closer are equal
 
     def state(self, r_c: float, T: float, q_guess=None):
-        """The equilibrium at ``(r_c, T)``; :class:`NotRealizableError` if it is not physical."""
-        e = equilibrium(r_c, T, q_guess=q_guess, **self.kw)
+        """The equilibrium at ``(r_c, T)``; :class:`NotRealizableError` if it is not physical.
+        With ``q_guess`` (a step along a path) it starts from this run's warm store."""
+        e = equilibrium(r_c, T, q_guess=q_guess, warm=self.warm, **self.kw)
         if not e.valid:
             raise NotRealizableError(f"at r_c = {r_c:.6g}, T_ext = {T:.6g} T0: {e.reason}")
         return e
@@ -71,25 +81,6 @@ class Sheet:
             raise
         except NoEquilibriumError:
             return math.inf
-
-    def mu_many(self, rs, T: float) -> list[float]:
-        """``mu_c`` at many ``r_c`` and one ``T`` at once (the batch solver); ``inf`` where no
-        fold exists. A state the batch cannot give is solved alone (which says why)."""
-        d = equilibrium_batch(rs, T, **self.kw)
-        out = []
-        for r, mu, ok, tm in zip(rs, d["mu_c"], d["valid"], d["T_max"], strict=True):
-            if ok:
-                out.append(float(mu))
-            elif math.isfinite(tm) and T >= tm:
-                out.append(math.inf)
-            else:
-                out.append(self.mu(float(r), T))
-        return out
-
-    def scanner(self, T: float):
-        """How to scan ``mu_c`` along ``r_c`` at ``T``: all at once with the batch solver when
-        :data:`BATCH_SCANS` (None: one scalar solve per point)."""
-        return (lambda xs: self.mu_many(xs, T)) if BATCH_SCANS else None
 
     def T_max(self, r_c: float) -> float:
         """``T_max(r_c)`` (cached)."""

@@ -21,12 +21,14 @@ import math
 from dataclasses import dataclass
 
 from ..model._roots import brent
+from .kinds import EventKind
 
 R_C_MAX = 1.0 - 1e-6  # a pocket at r_c -> 1 has shrunk to nothing
 R_C_MIN = 1e-3
 N_SCAN = 24  # samples of mu_c along r_c per slip (dense at both ends)
 X_TOL = 1e-12  # r_c resolution of the crossing and the fold's end
-MU_TIE = 1e-7  # mu_c this close to mu_k counts as equal (the solves are good to ~1e-8)
+MU_TIE = 1e-7  # mu_c this close to mu_k counts as equal at the default rtol (1e-8)
+TIE_RTOL = 10.0  # ... and at any rtol: mu_c is good to 10 rtol (relative; tested)
 C_GOLD = (3.0 - math.sqrt(5.0)) / 2.0  # the golden-section fraction
 MIN_XTOL = 1e-8  # relative r_c resolution of a minimum of mu_c (its value: ~1e-16)
 
@@ -37,8 +39,8 @@ class Resolution:
 
     Attributes
     ----------
-    kind : str
-        ``"restick"`` (kinetic friction holds at ``r_end``) or ``"ejection"``
+    kind : EventKind
+        ``RESTICK`` (kinetic friction holds at ``r_end``) or ``EJECTION``
         (no fold is left at ``r_end``).
     r_end : float
         ``r_c`` where it ends.
@@ -47,10 +49,29 @@ class Resolution:
         ``mu_c`` only rises).
     """
 
-    kind: str
+    kind: EventKind
     r_end: float
     r_min: float
     mu_min: float
+
+
+def mu_tie(rtol: float, mu: float) -> float:
+    """How close two ``mu_c`` values must be to count as equal: the solves' error,
+    ``max(MU_TIE, TIE_RTOL rtol max(1, |mu|))`` (``mu_c`` is good to 10 rtol relative).
+
+    Parameters
+    ----------
+    rtol : float
+        The tolerance the ``mu_c`` values are solved to.
+    mu : float
+        The friction level compared with (``mu_k``).
+
+    Returns
+    -------
+    float
+        The tie width (dimensionless, like ``mu_c``).
+    """
+    return max(MU_TIE, TIE_RTOL * rtol * max(1.0, abs(mu)))
 
 
 def ejection_r_c(T: float, r_c0: float, T_max_of) -> float:
@@ -78,10 +99,9 @@ def ejection_r_c(T: float, r_c0: float, T_max_of) -> float:
     return brent(lambda x: T_max_of(x) - T, r_c0, R_C_MAX, xtol=X_TOL, what="fold end")
 
 
-def scan(mu_of, r0: float, r_end: float, n: int = N_SCAN, many=None):
+def scan(mu_of, r0: float, r_end: float, n: int = N_SCAN):
     """``[(r_c, mu_c)]`` at ``n`` points from ``r0`` towards ``r_end`` (excluded), dense
-    at both ends (where a slip starts and where the fold vanishes). ``many(xs)``, when
-    given, evaluates all points at once (the batch solver).
+    at both ends (where a slip starts and where the fold vanishes).
 
     Parameters
     ----------
@@ -91,8 +111,6 @@ def scan(mu_of, r0: float, r_end: float, n: int = N_SCAN, many=None):
         The range of ``r_c``.
     n : int
         Number of samples.
-    many : callable, optional
-        ``many(xs) -> [mu_c]``.
 
     Returns
     -------
@@ -100,8 +118,7 @@ def scan(mu_of, r0: float, r_end: float, n: int = N_SCAN, many=None):
         ``(r_c, mu_c)`` in order.
     """
     xs = [r0 + (r_end - r0) * 0.5 * (1.0 - math.cos(math.pi * k / n)) for k in range(n)]
-    mus = many(xs) if many is not None else [mu_of(x) for x in xs]
-    return list(zip(xs, mus, strict=True))
+    return [(x, mu_of(x)) for x in xs]
 
 
 def minimum(f, a: float, b: float, xtol: float = MIN_XTOL, maxiter: int = 100):
@@ -201,7 +218,7 @@ def resolve_forward(
     skip: float = 0.0,
     n: int = N_SCAN,
     margin: float = 0.0,
-    many=None,
+    tie: float = MU_TIE,
 ) -> Resolution:
     """Where a forward slip from ``r0`` at frozen ``T_ext`` stops.
 
@@ -218,13 +235,15 @@ def resolve_forward(
     skip : float
         Crossings closer than this to ``r0`` are not a re-stick. With ``skip = 0`` a
         slip that starts on a falling branch with ``mu_c(r0) = mu_k`` stops at ``r0``.
-    many : callable, optional
-        ``many(xs) -> [mu_c]`` evaluates the scan at once (the batch solver).
     margin : float
         A minimum of ``mu_c`` must go this far below ``mu_k`` to stop the slip (a slip
         that runs away from a minimum touching ``mu_k`` passes it).
     n : int
         Samples of the scan.
+    tie : float
+        ``mu_c`` values this close to ``mu_k`` count as equal (the solves' error,
+        :func:`mu_tie`): a falling piece that starts within it of ``mu_k`` (the slip's
+        own start, where ``mu_c = mu_s`` up to that error) reaches ``mu_k``.
 
     Returns
     -------
@@ -232,7 +251,7 @@ def resolve_forward(
         ``restick`` at the first ``r_c > r0 + skip`` where ``mu_c`` falls to ``mu_k``,
         else ``ejection`` at ``r_end``.
     """
-    pts = scan(mu_of, r0, r_end, n, many)
+    pts = scan(mu_of, r0, r_end, n)
     mins = local_minima(pts, mu_of)
     r_min, mu_min = min(((x, m) for _, x, m in mins), key=lambda p: p[1], default=(r0, pts[0][1]))
     prev = r0
@@ -243,7 +262,7 @@ def resolve_forward(
         a, fa = max(
             ((p, m) for p, m in pts if prev <= p < x and math.isfinite(m)), key=lambda q: q[1]
         )
-        if fx <= mu_k - margin and fa >= mu_k - MU_TIE:
+        if fx <= mu_k - margin and fa >= mu_k - tie:
             if fa <= mu_k:  # at the start already: the slip stops as it begins
                 xr = a
             else:
@@ -257,9 +276,9 @@ def resolve_forward(
                     fb=fx - mu_k,
                 )
             if xr >= r0 + skip:
-                return Resolution("restick", xr, r_min, mu_min)
+                return Resolution(EventKind.RESTICK, xr, r_min, mu_min)
         prev = x
-    return Resolution("ejection", r_end, r_min, mu_min)
+    return Resolution(EventKind.EJECTION, r_end, r_min, mu_min)
 
 
 def falling_at_start(r0: float, mu_of, r_end: float, n: int = N_SCAN) -> bool:

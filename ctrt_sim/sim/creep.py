@@ -17,9 +17,8 @@ from . import cascade
 T_TOL = 1e-12  # tension resolution of the runaway (T0)
 
 
-def least_mu(mu_of_r, r0: float, r_end: float, many=None) -> tuple[float, float]:
-    """The least ``mu_c`` on ``[r0, r_end)`` and where: ``(r_min, mu_min)`` (scan and refine;
-    ``many`` evaluates the scan at once).
+def least_mu(mu_of_r, r0: float, r_end: float) -> tuple[float, float]:
+    """The least ``mu_c`` on ``[r0, r_end)`` and where: ``(r_min, mu_min)`` (scan and refine).
 
     Parameters
     ----------
@@ -27,14 +26,12 @@ def least_mu(mu_of_r, r0: float, r_end: float, many=None) -> tuple[float, float]
         ``mu_c(r_c)`` at one tension.
     r0, r_end : float
         The range of ``r_c``.
-    many : callable, optional
-        ``many(xs) -> [mu_c]`` for the scan.
 
     Returns
     -------
     tuple of float
     """
-    pts = cascade.scan(mu_of_r, r0, r_end, many=many)
+    pts = cascade.scan(mu_of_r, r0, r_end)
     mins = cascade.local_minima(pts, mu_of_r)
     return min(((x, m) for _, x, m in mins), key=lambda p: p[1], default=pts[0])
 

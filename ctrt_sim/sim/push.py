@@ -86,6 +86,10 @@ class Push:
         """Edge tension (T0 units) at time ``t`` (s)."""
         return self.segments[self._index(t)].value(t)
 
+    def segment_at(self, t: float) -> Segment:
+        """The segment that gives ``T_ext`` at ``t`` (at a boundary: the one ending there)."""
+        return self.segments[self._index(t)]
+
     def step_at(self, t: float) -> int:
         """Index of the scene step active at ``t``."""
         return self.segments[self._index(t)].step

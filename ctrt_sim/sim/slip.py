@@ -5,9 +5,24 @@
 
 ``q = R_h/r_h`` is the hole's hoop stretch, the algebraic unknown that puts the
 sheet in equilibrium at the current edge tension (tensions in T0, ``eta`` in
-T0 s per unit r_c). Root functions stop the integration at re-stick (the
-driving force falls to zero: ``mu_c = mu_k``) and at ejection (the fold has
-all but vanished: ``1 - q r_c = GAP_EJECT``).
+T0 s per unit r_c). Root functions stop the integration at ejection (the fold has
+all but vanished: ``1 - q r_c = GAP_EJECT``) and at re-stick.
+
+**The re-stick rule.** The drive ``F = T_top - exp(pi mu_k) T_bottom`` can reach
+zero in a finite time only while the push falls: at ``F = 0`` the slip speed is 0,
+so ``dF/dt = (dF/dT_ext) dT_ext/dt``, negative only on a falling push (``mu_c`` rises
+with ``T_ext``). There ``F`` crosses zero and the re-stick is that root, found to the
+solver's tolerance. While the push rises ``F`` cannot reach zero. While it holds
+(``T_ext`` constant) the slip is autonomous, ``eta dr_c/dt = F(r_c)``, and ``r_c`` only
+tends to its fixed point ``r*``, the first ``r_c`` ahead where
+``mu_c(r*, T_hold) = mu_k`` (found like the quasi-static cascade's re-stick), as
+``exp(-t/tau)`` with ``tau = eta / |dF/dr_c|``: ``F`` never crosses zero and any time
+read from ``F = 0`` would be set by solver error. So on a hold the slip is declared
+arrested when ``r_c`` is within ``DR_STICK = 1e-5`` coin radii of ``r*`` (a slip-speed
+floor ``v_stick = DR_STICK / tau`` r_c per s, derived from the scene): a root of the
+distance ``r* - r_c - DR_STICK``, which is far larger than the solve's error, so its
+time does not depend on ``dt`` and moves with ``rtol`` only by about
+``tau rtol_error / DR_STICK``. The event reports the ``r_c`` reached.
 Imported only by scenes with ``[slip]``.
 """
 
@@ -22,14 +37,21 @@ from ..model import capstan
 from ..model import shooting as sh
 from ..model.equilibrium import equilibrium, state_from_q
 from ..model.materials import radial_tension
+from .kinds import EventKind
 
 GAP_EJECT = 1e-4  # 1 - R_h r_c / r_h: the fold is 1e-4 from vanishing
+DR_STICK = 1e-5  # on a hold: arrested within this of the fixed point (coin radii)
+ROOT_FORCE, ROOT_EJECT, ROOT_HOLD = range(3)  # the root functions
 
 
 @dataclass
 class SlipOutcome:
-    rows: list  # (t, T_ext, r_c, Equilibrium)
-    kind: str  # restick | ejection | end
+    """How a rate-dependent slip ended: ``rows`` ``(t, T_ext, r_c, Equilibrium)``, ``kind``
+    (``EventKind.RESTICK``, ``EventKind.EJECTION``, or None: the push ended while slipping),
+    where (``t`` s, ``T_ext`` T0, ``r_c``) and why (``note``)."""
+
+    rows: list
+    kind: EventKind | None
     t: float
     T_ext: float
     r_c: float
@@ -41,10 +63,23 @@ class _SlipDAE:
 
     SOLVE_FAILURES = (CtrtError, ZeroDivisionError, OverflowError, ValueError)
 
-    def __init__(self, scene, tol):
+    def __init__(self, scene, tol, fixed_point=None):
         self.mat, self.r_m, self.eta, self.mu_k = scene.material, scene.r_m, scene.drag, scene.mu_k
         self.push, self.tol = scene.push, tol
         self.cache = {}
+        self.fixed_point = fixed_point  # (r_c, T_hold) -> r* or None
+        self.fixed: dict[int, float | None] = {}  # r* of each hold segment met
+
+    def hold_gap(self, t, r_c):
+        """``r* - r_c - DR_STICK`` on a hold segment (``r*`` its fixed point), else 1."""
+        seg = self.push.segment_at(t)
+        if self.fixed_point is None or seg.T_end != seg.T_start or seg.t1 == seg.t0:
+            return 1.0
+        i = self.push.segments.index(seg)
+        if i not in self.fixed:
+            self.fixed[i] = self.fixed_point(r_c, seg.T_end)
+        r_star = self.fixed[i]
+        return 1.0 if r_star is None else r_star - r_c - DR_STICK
 
     def forces(self, r_c, q):
         """``(T_ext, slip force)`` of the state ``(r_c, q)`` (the last one is cached)."""
@@ -70,6 +105,7 @@ class _SlipDAE:
         except self.SOLVE_FAILURES:
             events[0] = -1.0
         events[1] = 1.0 - y[1] * y[0] - GAP_EJECT  # ejection: the fold all but gone
+        events[2] = self.hold_gap(t, y[0])  # on a hold: next to the fixed point
 
 
 def _tspan(t_on, t_out, t_end):
@@ -81,7 +117,9 @@ def _tspan(t_on, t_out, t_end):
     return tspan
 
 
-def rate_slip(scene, t_on: float, r_c0: float, t_out: list[float], kw: dict) -> SlipOutcome:
+def rate_slip(
+    scene, t_on: float, r_c0: float, t_out: list[float], kw: dict, fixed_point=None
+) -> SlipOutcome:
     """Integrate the slip from ``t_on`` with output at ``t_out`` (increasing, > t_on).
 
     Parameters
@@ -96,6 +134,9 @@ def rate_slip(scene, t_on: float, r_c0: float, t_out: list[float], kw: dict) -> 
         Output times (s).
     kw : dict
         ``material, r_m, rtol`` for the equilibrium solves.
+    fixed_point : callable, optional
+        ``fixed_point(r_c, T_hold) -> r*`` or None: where a slip from ``r_c`` stops at a
+        constant ``T_hold`` (``mu_c = mu_k``); without it a hold re-sticks only at ``F = 0``.
 
     Returns
     -------
@@ -110,10 +151,10 @@ def rate_slip(scene, t_on: float, r_c0: float, t_out: list[float], kw: dict) -> 
     from sksundae.ida import IDA
 
     push, tol = scene.push, kw["rtol"]
-    dae = _SlipDAE(scene, tol)
+    dae = _SlipDAE(scene, tol, fixed_point)
     tspan = _tspan(t_on, t_out, push.duration)
     if len(tspan) < 2 or tspan[-1] <= t_on:
-        return SlipOutcome([], "end", t_on, push.T_ext(t_on), r_c0, "push ended at onset")
+        return SlipOutcome([], None, t_on, push.T_ext(t_on), r_c0, "push ended at onset")
     q0 = equilibrium(r_c0, push.T_ext(t_on), **kw).q
     F0 = dae.forces(r_c0, q0)[1]
     solver = IDA(
@@ -123,7 +164,7 @@ def rate_slip(scene, t_on: float, r_c0: float, t_out: list[float], kw: dict) -> 
         rtol=max(tol, 1e-9),
         atol=max(tol, 1e-9) * 1e-2,
         eventsfn=_Events(dae.eventsfn),
-        num_events=2,
+        num_events=3,
         max_num_steps=20000,
     )
     sol = solver.solve(tspan, np.array([r_c0, q0]), np.array([max(F0, 0.0) / scene.drag, 0.0]))
@@ -136,10 +177,10 @@ def rate_slip(scene, t_on: float, r_c0: float, t_out: list[float], kw: dict) -> 
 
 
 class _Events:
-    """IDA's event function: both terminal, both on a falling crossing."""
+    """IDA's event function: all terminal, all on a falling crossing."""
 
-    terminal = [True, True]
-    direction = [-1, -1]
+    terminal = [True, True, True]
+    direction = [-1, -1, -1]
 
     def __init__(self, fn):
         self.fn = fn
@@ -157,10 +198,14 @@ def _outcome(sol, push, kw_state) -> SlipOutcome:
     if sol.status == 2:
         te = float(sol.t_events[-1])
         rc, q = (float(v) for v in sol.y_events[-1])
-        if int(np.flatnonzero(sol.i_events[-1])[0]) == 1:
+        which = int(np.flatnonzero(sol.i_events[-1])[0])
+        if which == ROOT_EJECT:
             note = f"the fold vanished during rate-dependent slip (1 - R_h r_c/r_h = {GAP_EJECT:g})"
-            return SlipOutcome(rows, "ejection", te, push.T_ext(te), rc, note)
+            return SlipOutcome(rows, EventKind.EJECTION, te, push.T_ext(te), rc, note)
         rows.append((te, push.T_ext(te), rc, state_from_q(rc, q, **kw_state)))
-        return SlipOutcome(rows, "restick", te, push.T_ext(te), rc, "slip arrested (mu_c = mu_k)")
+        note = "slip arrested (mu_c = mu_k)"
+        if which == ROOT_HOLD:
+            note = f"slip arrested: the push holds and r_c is {DR_STICK:g} from where mu_c = mu_k"
+        return SlipOutcome(rows, EventKind.RESTICK, te, push.T_ext(te), rc, note)
     rc = float(sol.y[-1, 0])
-    return SlipOutcome(rows, "end", float(sol.t[-1]), push.T_ext(sol.t[-1]), rc, "end of push")
+    return SlipOutcome(rows, None, float(sol.t[-1]), push.T_ext(sol.t[-1]), rc, "end of push")
