@@ -22,7 +22,8 @@ arrested when ``r_c`` is within ``DR_STICK = 1e-5`` coin radii of ``r*`` (a slip
 floor ``v_stick = DR_STICK / tau`` r_c per s, derived from the scene): a root of the
 distance ``r* - r_c - DR_STICK``, which is far larger than the solve's error, so its
 time does not depend on ``dt`` and moves with ``rtol`` only by about
-``tau rtol_error / DR_STICK``. The event reports the ``r_c`` reached.
+``tau error / DR_STICK``. The re-stick is reported at ``r*`` itself (the last
+``DR_STICK`` of the approach is taken at once), so the ``r_c`` held is the fixed point.
 Imported only by scenes with ``[slip]``.
 """
 
@@ -173,7 +174,7 @@ def rate_slip(
             f"rate-dependent slip: IDA failed at t = {sol.t[-1]:.6g} s, r_c = {sol.y[-1, 0]:.6g}:"
             f" {sol.message}"
         )
-    return _outcome(sol, push, dict(material=scene.material, r_m=scene.r_m, rtol=tol))
+    return _outcome(sol, dae, dict(material=scene.material, r_m=scene.r_m, rtol=tol))
 
 
 class _Events:
@@ -189,8 +190,8 @@ class _Events:
         self.fn(t, y, yp, events)
 
 
-def _outcome(sol, push, kw_state) -> SlipOutcome:
-    rows = []
+def _outcome(sol, dae, kw_state) -> SlipOutcome:
+    push, rows = dae.push, []
     for t, (rc, q) in zip(sol.t[1:], sol.y[1:], strict=True):
         if sol.status == 2 and t >= sol.t_events[-1]:
             break
@@ -202,10 +203,13 @@ def _outcome(sol, push, kw_state) -> SlipOutcome:
         if which == ROOT_EJECT:
             note = f"the fold vanished during rate-dependent slip (1 - R_h r_c/r_h = {GAP_EJECT:g})"
             return SlipOutcome(rows, EventKind.EJECTION, te, push.T_ext(te), rc, note)
-        rows.append((te, push.T_ext(te), rc, state_from_q(rc, q, **kw_state)))
-        note = "slip arrested (mu_c = mu_k)"
-        if which == ROOT_HOLD:
+        note, T = "slip arrested (mu_c = mu_k)", push.T_ext(te)
+        if which == ROOT_HOLD:  # at the fixed point, DR_STICK ahead
             note = f"slip arrested: the push holds and r_c is {DR_STICK:g} from where mu_c = mu_k"
-        return SlipOutcome(rows, EventKind.RESTICK, te, push.T_ext(te), rc, note)
+            rc = dae.fixed[push.segments.index(push.segment_at(te))]
+            rows.append((te, T, rc, equilibrium(rc, T, **kw_state)))
+        else:
+            rows.append((te, T, rc, state_from_q(rc, q, **kw_state)))
+        return SlipOutcome(rows, EventKind.RESTICK, te, T, rc, note)
     rc = float(sol.y[-1, 0])
     return SlipOutcome(rows, None, float(sol.t[-1]), push.T_ext(sol.t[-1]), rc, "end of push")
