@@ -102,3 +102,19 @@ def test_back_slip_shrinks_r_c_until_kinetic_friction_holds():
 
     r = resolve_backward(0.5, mu, mu_k=0.5)
     assert r == pytest.approx(0.5 - 0.15, abs=1e-12) and r > R_C_MIN
+
+
+def test_a_start_within_the_solve_error_below_mu_k_still_falls_to_it():
+    """The slip starts where mu_c = mu_s = mu_k up to the solves' error: at rtol 1e-6 the
+    start may read 5e-7 below mu_k. Within the tie (10 rtol) the falling branch is found
+    (a creep); with the old fixed tie of 1e-7 it was missed (an ejection)."""
+    from ctrt_sim.sim.cascade import MU_TIE, mu_tie
+
+    def mu(x):  # falls from just below 0.6 (noise), minimum 1.6e-4 lower, then rises
+        return 0.6 - 5e-7 - 0.0533 * (x - 0.3) + 4.44 * (x - 0.3) ** 2
+
+    tie = mu_tie(1e-6, 0.6)
+    assert tie == pytest.approx(1e-5) and mu_tie(1e-10, 0.6) == MU_TIE
+    res = resolve_forward(0.3, mu, 0.9, mu_k=0.6, tie=tie)
+    assert res.kind == "restick" and res.r_end == 0.3
+    assert resolve_forward(0.3, mu, 0.9, mu_k=0.6, tie=MU_TIE).kind == "ejection"
