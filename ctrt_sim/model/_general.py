@@ -34,7 +34,7 @@ from ._qroot import Curve, QRoot
 from ._roots import brent
 from .capstan import mu_c as capstan_mu_c
 from .capstan import top_tension
-from .materials import radial_tension
+from .material import radial_tension
 from .state import make_state
 
 INT_RTOL_FACTOR = 0.3  # integrate a little tighter than asked, so the result meets rtol

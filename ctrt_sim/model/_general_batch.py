@@ -20,7 +20,7 @@ from . import shooting as sh
 from ._roots import illinois
 from .capstan import mu_c as capstan_mu_c
 from .capstan import top_tension
-from .materials import radial_tension
+from .material import radial_tension
 
 Z_FAR = math.log(1e-15)  # a fold 1e-15 from vanishing: the far end of the q bracket
 FAMILY_N = 48  # states per distinct r_c of the fold family that gives first guesses

@@ -19,7 +19,8 @@ from .._checks import check_r_c, check_r_m, check_rtol, number
 from ..errors import BeyondLimitError, CtrtError, SolverError
 from ._closed_form import ClosedForm
 from ._general import Shooting
-from .materials import Material, get_material
+from .catalog import get_material
+from .material import Material
 from .state import Equilibrium
 
 SOLVERS = {"closed-form": ClosedForm(), "shooting": Shooting()}

@@ -208,11 +208,3 @@ class Ogden(Material):
 
 
 SHIPPED: tuple[type[Material], ...] = (Hookean, NeoHookean, MooneyRivlin, Gent, Ogden)
-
-
-def __getattr__(name):  # get_material lives in the catalogue (it knows every material)
-    if name == "get_material":
-        from .catalog import get_material
-
-        return get_material
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

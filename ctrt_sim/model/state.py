@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass, field
 
 from . import capstan
-from .materials import Material
+from .material import Material
 
 
 @dataclass(frozen=True)
