@@ -11,8 +11,12 @@ sheets at strong stretch it first falls, then rises (an interior minimum). So th
 crossing is never looked for between samples: ``mu_c`` is scanned on a grid
 dense at both ends, every sampled local minimum is refined (golden section), and
 the crossing is bracketed on a falling piece, from a point above ``mu_k`` to a
-minimum below it. Pure functions of callables (``mu_of(r_c)`` at the frozen
-tension, ``inf`` where no fold exists), so they can be tested on their own.
+minimum below it. Two ``mu_c`` values count as equal within the solves' error,
+``max(MU_TIE, 10 rtol max(1, mu_k))`` (:func:`mu_tie`): a slip starts where
+``mu_c = mu_s`` to that error, so with ``mu_k = mu_s`` a falling branch that starts at
+the slip (a dip far larger than the error, however shallow) is found at every
+``rtol``. Pure functions of callables (``mu_of(r_c)`` at the frozen tension, ``inf``
+where no fold exists), so they can be tested on their own.
 """
 
 from __future__ import annotations
