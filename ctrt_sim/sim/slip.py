@@ -37,7 +37,7 @@ from ..errors import CtrtError, SolverError
 from ..model import capstan
 from ..model import shooting as sh
 from ..model.equilibrium import equilibrium, state_from_q
-from ..model.materials import radial_tension
+from ..model.material import radial_tension
 from .kinds import EventKind
 
 GAP_EJECT = 1e-4  # 1 - R_h r_c / r_h: the fold is 1e-4 from vanishing

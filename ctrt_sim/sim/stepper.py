@@ -425,13 +425,8 @@ def _extrapolate(past, T):
 
 
 def _instead(err, scene) -> str:
-    """One line on what to use instead when the model's limit stops a run."""
-    if isinstance(err, BeyondLimitError):
-        return f"a stretch beyond the locking limit of {scene.material!r}: use a larger J_m"
-    return (
-        "the Hookean model does not hold at this stretch (paper Sect. 2.1.3): use "
-        'material.model = "neo-hookean" (or "mooney-rivlin") for r_c < 1/3'
-    )
+    """One line on the limit that stopped the run, as the material declares it."""
+    return f"the limits of {scene.material!r}: {scene.material.limits}"
 
 
 def simulate(scene: Scene, n_sub: int = N_SUB) -> Result:

@@ -41,10 +41,10 @@ def test_a_warm_start_along_a_push_saves_integrations(mat):
     Ts = [T_rel * (k + 1) / n for k in range(n - 1)]
     cold, ref = _work(lambda: [cs.equilibrium(r_c, T, material=mat) for T in Ts], "integrations")
 
-    def path():
-        out, q = [], None
+    def path():  # a run owns its warm-start store (no state shared between runs)
+        out, q, store = [], None, {}
         for T in Ts:
-            out.append(cs.equilibrium(r_c, T, material=mat, q_guess=q))
+            out.append(cs.equilibrium(r_c, T, material=mat, q_guess=q, warm=store))
             q = out[-1].q
         return out
 
