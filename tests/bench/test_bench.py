@@ -7,6 +7,7 @@ import math
 import pytest
 
 from ctrt_sim.bench.scaling import scaling_benchmark
+from ctrt_sim.model.catalog import shipped
 
 
 def _read(path):
@@ -36,7 +37,7 @@ def test_quick_bench_writes_tables_and_plots(installed_copy):
     qs = [r for r in st if r["model"] == "quasi-static" and r["rtol"] == "1e-08"]
     assert qs and all(float(r["release_err_s"]) < 1e-8 for r in qs)  # dt-independent
     sc = _read(tmp_path / "scenes.csv")
-    assert {r["material"] for r in sc} == {"hookean", "neo-hookean", "mooney-rivlin", "gent"}
+    assert {r["material"] for r in sc} == {m.name for m in shipped()}
     sw = _read(tmp_path / "sweep_scaling.csv")
     assert [int(r["workers"]) for r in sw] == [1, 2] and all(float(r["wall_s"]) > 0 for r in sw)
     _check_goals(tmp_path)
