@@ -32,6 +32,7 @@ from .model.material import InvariantMaterial, Material, Parameter
 from .model.state import Equilibrium, Profile
 from .sim.result import Event, Result
 from .sim.scene import Scene, load_scene, scene_from_dict
+from .sim.shipped import scenes
 from .sim.stepper import simulate
 
 __all__ = [
@@ -66,5 +67,6 @@ __all__ = [
     "release_tension_batch",
     "rest_friction",
     "scene_from_dict",
+    "scenes",
     "simulate",
 ]

@@ -6,13 +6,10 @@ plain strings.
 
 from __future__ import annotations
 
-import re
-
-from ._resources import shipped_files
+from ._resources import first_sentence, shipped_files
 from .sim._schema import kind_of, read_toml
 from .sim.kinds import EventKind, StopReason
 
-_SENTENCE_END = re.compile(r"(?<!Sect)(?<!Figs)(?<!Fig)(?<!Eqs)(?<!Eq)(?<!e\.g)\.\s+(?=[A-Z(])")
 MAX_LISTED = 12  # events listed one by one; beyond, the first and last few and the counts
 
 
@@ -66,19 +63,6 @@ def equilibrium_lines(e, tmax: float, release) -> list[str]:
                 f"(the pocket {holds} at T_ext = {e.T_ext:g} T0)"
             )
     return lines
-
-
-def first_sentence(path) -> str:
-    """The first sentence of a file's leading ``#`` comment."""
-    words = []
-    with open(path, encoding="utf-8") as fh:
-        for line in fh:
-            if not line.startswith("#"):
-                break
-            words.append(line.lstrip("#").strip())
-    text = " ".join(words)
-    m = _SENTENCE_END.search(text)
-    return text if m is None else text[: m.start() + 1]
 
 
 def scenes_lines() -> list[str]:

@@ -8,10 +8,12 @@ plain ``pip install`` has them too.
 
 from __future__ import annotations
 
+import re
 from importlib import resources
 from pathlib import Path
 
 PACKAGE = "ctrt_sim.scenarios"
+_SENTENCE_END = re.compile(r"(?<!Sect)(?<!Figs)(?<!Fig)(?<!Eqs)(?<!Eq)(?<!e\.g)\.\s+(?=[A-Z(])")
 
 
 def shipped_files() -> list[Path]:
@@ -35,3 +37,27 @@ def scenario_path(name: str) -> Path:
         if p.stem == stem:
             return p
     raise FileNotFoundError(f"no shipped scene or sweep named {name!r}")
+
+
+def first_sentence(path) -> str:
+    """The first sentence of a file's leading ``#`` comment (a shipped file's description).
+
+    Parameters
+    ----------
+    path : str or Path
+        A TOML file.
+
+    Returns
+    -------
+    str
+        The sentence, or ``""`` when the file does not start with a comment.
+    """
+    words = []
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            if not line.startswith("#"):
+                break
+            words.append(line.lstrip("#").strip())
+    text = " ".join(words)
+    m = _SENTENCE_END.search(text)
+    return text if m is None else text[: m.start() + 1]

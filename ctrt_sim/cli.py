@@ -21,21 +21,15 @@ from ._version import __version__
 from .errors import CtrtError, SceneError
 
 
-def _resolve(name: str) -> Path:
+def _resolve(name: str, kind: str = "scene") -> Path:
     """A file path, or the name of a shipped scene or sweep (with or without .toml).
 
     A file of that name wins; a folder of that name (an earlier run's output, say)
-    does not hide the shipped file.
+    does not hide the shipped file; an unknown bare name names the closest shipped ones.
     """
-    p = Path(name)
-    if p.is_file() or p.suffix == ".toml" and p.parent != Path("."):
-        return p
-    from ._resources import scenario_path
+    from .sim.shipped import resolve
 
-    try:
-        return scenario_path(name)
-    except FileNotFoundError:
-        return p  # the loader says "no such file"
+    return resolve(name, kind)
 
 
 def _cmd_solve(args) -> int:
@@ -179,7 +173,7 @@ def _cmd_sweep(args) -> int:
     from .sweep.run import run_sweep
     from .sweep.spec import SWEEP_CSV, load_sweep
 
-    path = _resolve(args.sweep)
+    path = _resolve(args.sweep, "sweep")
     sweep = load_sweep(path)
     out = Path(args.out) if args.out else Path("outputs") / path.stem
     res = run_sweep(sweep, out, executor=args.executor, workers=args.workers, address=args.address)

@@ -27,6 +27,7 @@ from ._schema import (
     read_toml,
 )
 from .push import Push
+from .shipped import resolve
 
 DEFAULT_RTOL = 1e-8
 DEFAULT_FPS = 20
@@ -133,12 +134,14 @@ class Scene:
 
 
 def load_scene(path) -> Scene:
-    """Read and validate a scene file.
+    """Read and validate a scene file, or a shipped scene by its name.
 
     Parameters
     ----------
     path : str or Path
-        A TOML scene file.
+        A TOML scene file, or the name of a shipped scene (``"classic_quarter"``,
+        with or without ``.toml``; :func:`ctrt_sim.scenes` lists them), found from
+        any folder. A file of that name wins over the shipped scene.
 
     Returns
     -------
@@ -147,9 +150,10 @@ def load_scene(path) -> Scene:
     Raises
     ------
     SceneError
-        One line naming the file, every key at fault and what is allowed.
+        One line naming the file, every key at fault and what is allowed; for a
+        name that is neither a file nor a shipped scene, the closest shipped names.
     """
-    path = Path(path)
+    path = resolve(path, "scene")
     raw = read_toml(path)
     check_kind(raw, path, "scene")
     return scene_from_dict(raw, source=str(path))
