@@ -12,13 +12,17 @@ on stderr, nothing written). Each command imports what it needs when it runs.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
+import os
+import signal
 import sys
 import time
 from pathlib import Path
 
 from . import _progress
 from ._version import __version__
-from .errors import CtrtError, SceneError
+from .errors import CtrtError, InputError, SceneError
 
 
 def _resolve(name: str, kind: str = "scene") -> Path:
@@ -101,8 +105,11 @@ def _with_animation(sc, name):
 
 
 def _cmd_run(args) -> int:
-    from ._report import run_report
-    from .output.writers import write_run
+    """Simulate, then write the run folder (see :mod:`ctrt_sim.output.writers`): an
+    interrupt during the simulation writes nothing; one while the files are written keeps
+    the complete ones, recorded in ``summary.json`` (``stop_reason = "interrupted"``)."""
+    from ._report import folder_lines, interrupted_line, run_report
+    from .output.writers import RunInterrupted, write_run_files
     from .sim.scene import load_scene
     from .sim.stepper import simulate
 
@@ -111,21 +118,36 @@ def _cmd_run(args) -> int:
     if args.animation:
         sc = _with_animation(sc, args.animation)
     out = Path(args.out) if args.out else Path("outputs") / path.stem
-    res = simulate(sc)
-    written = write_run(res, out)
-    if args.plot:
-        from .output.timeline import build_timeline, timeline_data
-        from .output.writers import save_figure
-
-        written.append(save_figure(build_timeline(timeline_data(res)), out / "timeline.png"))
-    for line in run_report(res):
+    _check_out(out)
+    try:
+        res = simulate(sc)
+    except KeyboardInterrupt:
+        print("ctrt-sim: interrupted during the simulation: nothing written", file=sys.stderr)
+        return 130
+    try:
+        rf = write_run_files(res, out, plot=args.plot)
+    except RunInterrupted as stop:
+        print(interrupted_line(stop.files), file=sys.stderr)
+        return 130
+    for line in run_report(res) + folder_lines(rf):
         print(line)
-    for p in written:
-        print(f"wrote {p}")
     if res.error:
         print(f"ctrt-sim: run stopped early: {res.error}", file=sys.stderr)
         return 1
     return 0
+
+
+def _check_out(out) -> None:
+    """Raise :class:`InputError` (one line, before any work) when folder ``out`` cannot be
+    made or written: it is a file, a folder on its way is a file, or it is not writable."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {out}: is a file, not a folder", key="--out")
+    base = next((q for q in (out, *out.parents) if q.exists()), Path("."))
+    if not base.is_dir():
+        raise InputError(f"--out {out}: {base} is a file, not a folder", key="--out")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise InputError(f"--out {out}: cannot write in {base} (permission denied)", key="--out")
 
 
 def _cmd_materials(args) -> int:
@@ -248,7 +270,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Coin-through-the-rubber trick: equilibrium, slip and ejection.",
     )
     p.add_argument("--version", action="version", version=f"ctrt-sim {__version__}")
-    sub = p.add_subparsers(dest="cmd", required=True)
+    sub = p.add_subparsers(dest="cmd", metavar="COMMAND")
     _add_solve(sub)
     _add_run(sub)
     v = sub.add_parser("validate", help="check a scene file without running it")
@@ -275,24 +297,113 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``ctrt-sim``; returns the exit status (0 ok, 1 a run stopped early,
-    2 bad input)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    _progress.enable(sys.stderr.isatty())
+class _Reader(io.TextIOBase):
+    """A text stream that stops writing, quietly, once its reader has gone (a closed pipe,
+    e.g. ``ctrt-sim run ... | head -1``): the rest goes to the null device, as Python's
+    documentation recommends, and the command carries on to its own exit status."""
+
+    def __init__(self, stream):
+        self.stream, self.gone = stream, False
+
+    def _mute(self) -> None:
+        self.gone = True
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), self.stream.fileno())
+
+    def write(self, text: str) -> int:
+        if not self.gone:
+            try:
+                self.stream.write(text)
+            except BrokenPipeError:
+                self._mute()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.gone:
+            try:
+                self.stream.flush()
+            except BrokenPipeError:
+                self._mute()
+
+    def isatty(self) -> bool:
+        return not self.gone and self.stream.isatty()
+
+    @property
+    def encoding(self):
+        return getattr(self.stream, "encoding", None)
+
+    def fileno(self) -> int:
+        return self.stream.fileno()
+
+
+def _on_sigterm(signum, frame):
+    raise KeyboardInterrupt  # a termination signal takes Ctrl-C's path
+
+
+@contextlib.contextmanager
+def _guarded():
+    """For one command: SIGTERM raises ``KeyboardInterrupt``, and a closed stdout or stderr
+    is not an error; both are restored afterwards."""
+    streams = sys.stdout, sys.stderr
     try:
+        old = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread: signals cannot be handled here
+        old = None
+    sys.stdout, sys.stderr = _Reader(sys.stdout), _Reader(sys.stderr)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        sys.stdout, sys.stderr = streams
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
+
+
+def _dispatch(args) -> int:
+    try:
+        if getattr(args, "out", None) is not None:
+            _check_out(args.out)
         return args.func(args)
     except CtrtError as e:
         print(f"ctrt-sim: error: {e}", file=sys.stderr)
         return 2
-    except OSError as e:  # an output folder that cannot be written, a full disk, ...
+    except OSError as e:  # a full disk, a folder made read-only while running, ...
         where = f" {e.filename}" if getattr(e, "filename", None) else ""
         print(f"ctrt-sim: error: cannot write{where}: {e.strerror or e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("ctrt-sim: interrupted", file=sys.stderr)
         return 130
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``ctrt-sim``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 ok (also when the reader of stdout went away early); 1 a run
+        stopped early; 2 bad input (also no command: the help is printed); 130
+        interrupted (Ctrl-C or SIGTERM).
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.cmd is None:
+        parser.print_help(sys.stderr)
+        print("ctrt-sim: error: no command given (choose one above)", file=sys.stderr)
+        return 2
+    with _guarded():
+        _progress.enable(sys.stderr.isatty())
+        try:
+            return _dispatch(args)
+        finally:
+            _progress.enable(False)
 
 
 if __name__ == "__main__":

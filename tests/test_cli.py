@@ -212,8 +212,8 @@ def test_unwritable_output_folder_is_one_line_exit_2(tmp_path, capsys):
     code, _, se = run_cli(
         ["run", str(SCENARIOS / "below_release.toml"), "--out", str(blocker / "out")], capsys
     )
-    assert code == 2 and se.count("\n") == 1 and "cannot write" in se
-    assert "Traceback" not in se
+    assert code == 2 and se.count("\n") == 1 and "is a file, not a folder" in se
+    assert "--out" in se and "Traceback" not in se
 
 
 # ------------------------------------------------------------------ a command line that helps

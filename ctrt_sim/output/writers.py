@@ -1,16 +1,32 @@
 """Writing files: every file the package writes goes through :func:`atomic_write`.
 
 A file is written under a hidden temporary name in its folder and moved into
-place, so an interrupted run never leaves a half-written file; :func:`write_run`
-writes a run's ``summary.json``, time-series CSV and any animation.
+place, so an interrupted run never leaves a half-written file (nor the temporary).
+
+A run folder holds one run (:func:`write_run_files`): ``summary.json`` is written
+last and lists every file the run wrote (``"files"``, names relative to the folder,
+``summary.json`` included), so its presence says the files it lists are complete.
+Files that an earlier run listed in the folder's ``summary.json`` and this run did
+not write are removed (they would describe another run); nothing else in the
+folder is touched, and a ``summary.json`` that cannot be read as a ctrt-sim
+summary with a file list protects everything: nothing is removed. An interrupt
+(``KeyboardInterrupt``) while the files are written stops the writing;
+``summary.json`` is then written with ``stop_reason = "interrupted"``, lists only
+the files that were completed, and :class:`RunInterrupted` says what was kept.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import tempfile
+from dataclasses import dataclass, field
 from pathlib import Path
+
+from ..sim.kinds import StopReason
+
+SUMMARY = "summary.json"
 
 
 def atomic_write(path, write) -> Path:
@@ -80,12 +96,24 @@ def save_figure(fig, path, dpi: int = 120) -> Path:
     return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
 
 
-def summary_json(res) -> str:
-    """Deterministic JSON text of the run summary (same scene -> same bytes)."""
-    return json.dumps(res.summary(), indent=2, allow_nan=False) + "\n"
+def summary_json(res, files: list[str] | None = None) -> str:
+    """Deterministic JSON text of the run summary (same scene -> same bytes).
+
+    Parameters
+    ----------
+    res : Result
+        The run.
+    files : list of str, optional
+        The files the run wrote (stored as ``"files"``).
+
+    Returns
+    -------
+    str
+    """
+    return json.dumps(res.summary(files), indent=2, allow_nan=False) + "\n"
 
 
-def write_run(res, out) -> list[Path]:
+def write_run(res, out, plot: bool = False) -> list[Path]:
     """Write everything a run produces into ``out``; returns the paths written.
 
     Parameters
@@ -94,24 +122,193 @@ def write_run(res, out) -> list[Path]:
         A finished run.
     out : str or Path
         The output folder.
+    plot : bool
+        Also write ``timeline.png``.
 
     Returns
     -------
     list of Path
+        ``summary.json`` last (see :func:`write_run_files` for what it removes).
     """
-    out = Path(out)
+    return write_run_files(res, out, plot).written
+
+
+@dataclass
+class Earlier:
+    """What an earlier run left in a folder, read from its ``summary.json``.
+
+    Attributes
+    ----------
+    files : list of str
+        The files it listed (plain names, ``summary.json`` left out).
+    scene : str or None
+        Its scene's name.
+    why_not : str or None
+        Why an existing ``summary.json`` was not trusted (then ``files`` is empty).
+    """
+
+    files: list[str] = field(default_factory=list)
+    scene: str | None = None
+    why_not: str | None = None
+
+
+@dataclass
+class RunFiles:
+    """What writing a run did to its folder.
+
+    Attributes
+    ----------
+    folder : Path
+        The run folder.
+    written : list of Path
+        The complete files this run wrote, ``summary.json`` last (when written).
+    not_written : list of str
+        Files the run was to write but did not complete (it was interrupted).
+    removed : list of str
+        Files an earlier run listed, which this run did not write, removed.
+    earlier : Earlier
+        What the folder's earlier ``summary.json`` said.
+    interrupted : bool
+        Whether an interrupt stopped the writing.
+    """
+
+    folder: Path
+    written: list[Path] = field(default_factory=list)
+    not_written: list[str] = field(default_factory=list)
+    removed: list[str] = field(default_factory=list)
+    earlier: Earlier = field(default_factory=Earlier)
+    interrupted: bool = False
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """An interrupt while a run's files were written; ``files`` (:class:`RunFiles`) says
+    which files were kept (complete) and which were not written."""
+
+    def __init__(self, files: RunFiles):
+        super().__init__("interrupted while writing the run's files")
+        self.files = files
+
+
+def _plain(name) -> bool:
+    return isinstance(name, str) and name not in ("", ".", "..") and Path(name).name == name
+
+
+def earlier_run(out) -> Earlier:
+    """What the ``summary.json`` already in folder ``out`` lists (nothing if none).
+
+    Parameters
+    ----------
+    out : str or Path
+        The run folder.
+
+    Returns
+    -------
+    Earlier
+        A file that is not JSON, not a ctrt-sim summary, has no ``"files"`` list or
+        lists anything but plain file names is not trusted: ``why_not`` says why.
+    """
+    p = Path(out) / SUMMARY
+    if not p.is_file():
+        return Earlier()
+    try:
+        d = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return Earlier(why_not="cannot be read as JSON")
+    files = d.get("files") if isinstance(d, dict) else None
+    if not (isinstance(d, dict) and "inputs" in d and "stop_reason" in d):
+        return Earlier(why_not="is not a ctrt-sim summary")
+    if not isinstance(files, list) or not all(_plain(n) for n in files):
+        return Earlier(why_not="has no list of plain file names (an older ctrt-sim wrote it?)")
+    scene = d.get("scene") if isinstance(d.get("scene"), str) else None
+    return Earlier([n for n in files if n != SUMMARY], scene)
+
+
+def _plan(res, plot: bool) -> list[tuple[str, object]]:
+    """The files a run writes besides ``summary.json``, in order: ``(name, write(tmp))``."""
     sc = res.scene
-    csv_name = sc.output.csv if sc.output else "timeseries.csv"
-    written = [
-        atomic_write(out / csv_name, res.to_csv),
-        write_text(out / "summary.json", summary_json(res)),
-    ]
+    plan = [(sc.output.csv if sc.output else "timeseries.csv", res.to_csv)]
     if sc.output and sc.output.animation and not res.error:
         from .render import render_animation  # only scenes that ask for it pay for matplotlib
 
-        written.append(
-            atomic_write(
-                out / sc.output.animation, lambda p: render_animation(res, p, fps=sc.output.fps)
-            )
-        )
-    return written
+        plan.append((sc.output.animation, lambda p: render_animation(res, p, fps=sc.output.fps)))
+    if plot:
+        from .timeline import build_timeline, timeline_data
+
+        plan.append(("timeline.png", lambda p: save_figure(build_timeline(timeline_data(res)), p)))
+    return plan
+
+
+def _remove_stale(out: Path, earlier: Earlier, keep: list[str]) -> list[str]:
+    """Remove the files ``earlier`` listed that are not in ``keep``; the names removed."""
+    removed = []
+    for name in earlier.files:
+        p = out / name
+        if name in keep or not (p.is_file() or p.is_symlink()):
+            continue
+        try:
+            p.unlink()
+        except OSError:
+            continue  # left in place; not claimed as removed
+        removed.append(name)
+    return removed
+
+
+def _interrupted(res, at: str):
+    """The run as its summary records it when writing ``at`` was interrupted."""
+    before = f"the simulation had {'stopped early: ' + res.error if res.error else 'finished'}"
+    if not res.error:
+        before += f" ({StopReason(res.stop_reason).words})"
+    return dataclasses.replace(
+        res, stop_reason=StopReason.INTERRUPTED, error=f"interrupted while writing {at}; {before}"
+    )
+
+
+def write_run_files(res, out, plot: bool = False) -> RunFiles:
+    """Write a run into folder ``out`` by the folder rule (see the module's docstring).
+
+    Parameters
+    ----------
+    res : Result
+        A finished run.
+    out : str or Path
+        The run folder (created if needed).
+    plot : bool
+        Also write ``timeline.png``.
+
+    Returns
+    -------
+    RunFiles
+        What was written and what was removed.
+
+    Raises
+    ------
+    RunInterrupted
+        A ``KeyboardInterrupt`` arrived while the files were written; what was
+        kept is recorded (``summary.json`` marked ``"interrupted"``) before it is raised.
+    """
+    out = Path(out)
+    rf = RunFiles(out, earlier=earlier_run(out))
+    plan, stopped = _plan(res, plot), None
+    try:
+        for name, write in plan:
+            stopped = name
+            rf.written.append(atomic_write(out / name, write))
+        stopped = None
+    except KeyboardInterrupt:
+        rf.interrupted = True
+    names = [p.name for p in rf.written]
+    rf.not_written = [n for n, _ in plan if n not in names]
+    rf.removed = _remove_stale(out, rf.earlier, names)
+    for attempt in ((res,) if stopped is None else ()) + (_interrupted(res, stopped or SUMMARY),):
+        try:
+            rf.written.append(write_text(out / SUMMARY, summary_json(attempt, names + [SUMMARY])))
+            break
+        except KeyboardInterrupt:
+            rf.interrupted = True
+    else:  # the interrupted summary was interrupted too: no earlier summary may stay
+        if rf.earlier.why_not is None:
+            (out / SUMMARY).unlink(missing_ok=True)
+        rf.not_written.append(SUMMARY)
+    if rf.interrupted:
+        raise RunInterrupted(rf)
+    return rf

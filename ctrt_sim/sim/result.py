@@ -100,8 +100,20 @@ class Result:
         """The CSV columns of this run."""
         return COLUMNS + (UNIT_COLUMNS if self.scene.units else [])
 
-    def summary(self) -> dict:
-        """The ``summary.json`` content; the same scene gives the same dict."""
+    def summary(self, files: list[str] | None = None) -> dict:
+        """The ``summary.json`` content; the same scene gives the same dict.
+
+        Parameters
+        ----------
+        files : list of str, optional
+            The files the run wrote into its folder (names relative to it,
+            ``summary.json`` included), stored as ``"files"``; without it there
+            is no ``"files"`` key.
+
+        Returns
+        -------
+        dict
+        """
         sc = self.scene
 
         def ev(e):
@@ -126,6 +138,8 @@ class Result:
             "event_counts": {k.value: n for k in EventKind if (n := self.count(k))},
             "inputs": sc.inputs(),
         }
+        if files is not None:
+            out["files"] = list(files)
         if sc.units:
             T0 = sc.units.T0_N_per_m
             rel = self.first(EventKind.SLIP_START)

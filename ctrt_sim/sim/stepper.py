@@ -34,6 +34,7 @@ Rules that make the events independent of ``rtol`` and ``dt``:
 
 from __future__ import annotations
 
+import bisect
 import enum
 import math
 from dataclasses import dataclass
@@ -98,7 +99,7 @@ class Stepper:
         self.q = None
         n = max(1, math.ceil(self.push.duration / scene.dt - 1e-9))
         self.times = [min(k * scene.dt, self.push.duration) for k in range(n + 1)]
-        self.bar = _progress.bar(scene.name, len(self.times), "steps")
+        self.bar = _progress.bar(scene.name, len(self.times) - 1, "steps")
 
     # -- records ---------------------------------------------------------------------------
     def row(self, t, T, r_c, e, phase, rim=None):
@@ -127,8 +128,7 @@ class Stepper:
             )
         self.res.rows.append(r)
         self.res.states.append(e)
-        if phase in (Phase.STICK, Phase.CREEP):  # one output step done
-            self.bar.update()
+        self.bar.update_to(bisect.bisect_right(self.times, t) - 1)  # output steps done by t
 
     def event(self, kind, t, T, r_c, note=""):
         self.res.events.append(Event(kind, float(t), float(T), float(r_c), note))
@@ -168,7 +168,7 @@ class Stepper:
             res.stop_reason = StopReason.ERROR
             res.error = f"solve failed {self._stop_where()}: {err}"
         finally:
-            self.bar.close()
+            self.bar.close(StopReason(res.stop_reason).words)
         return res
 
     def _stop_where(self):
