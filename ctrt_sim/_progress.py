@@ -66,7 +66,7 @@ class Bar:
 
     def _left(self, now: float) -> str:
         t_mark, d_mark = self._mark
-        if now - t_mark >= RATE_WINDOW_S:
+        if now - t_mark >= max(RATE_WINDOW_S, 1e-6):
             r = (self.done - d_mark) / (now - t_mark)
             self.rate = r if self.rate is None else (1 - SMOOTHING) * self.rate + SMOOTHING * r
             self._mark = (now, self.done)
