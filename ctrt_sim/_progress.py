@@ -99,7 +99,7 @@ class Bar:
         self._stop.set()
         end = "done"
         if isinstance(sys.exc_info()[1], KeyboardInterrupt):  # closed on the way out
-            why = "interrupted"
+            why = "Ctrl-C or a termination signal"
         if self.done < self.total:
             end = f"ended early at {self.done}/{self.total} ({100 * self.done / self.total:.0f} %)"
             end += f": {why}" if why else ""

@@ -190,7 +190,7 @@ class RunInterrupted(KeyboardInterrupt):
 
 
 def _plain(name) -> bool:
-    return isinstance(name, str) and name not in ("", ".", "..") and Path(name).name == name
+    return isinstance(name, str) and name not in (".", "..") and Path(name).parts == (name,)
 
 
 def earlier_run(out) -> Earlier:
