@@ -25,7 +25,7 @@ from ._version import __version__
 from .errors import CtrtError, InputError, SceneError
 
 
-def _resolve(name: str, kind: str = "scene") -> Path:
+def _resolve(name: str, kind: str | None = None) -> Path:
     """A file path, or the name of a shipped scene or sweep (with or without .toml).
 
     A file of that name wins; a folder of that name (an earlier run's output, say)
@@ -65,7 +65,7 @@ def _cmd_validate(args) -> int:
     from ._report import plural
     from .sim.scene import load_scene
 
-    path = _resolve(args.scene)
+    path = _resolve(args.scene, "scene")
     sc = load_scene(path)
     effects = [
         n
@@ -113,7 +113,7 @@ def _cmd_run(args) -> int:
     from .sim.scene import load_scene
     from .sim.stepper import simulate
 
-    path = _resolve(args.scene)
+    path = _resolve(args.scene, "scene")
     sc = load_scene(path)  # a bad scene stops here: nothing is written
     if args.animation:
         sc = _with_animation(sc, args.animation)
@@ -195,7 +195,7 @@ def _cmd_sweep(args) -> int:
     from .sweep.run import run_sweep
     from .sweep.spec import SWEEP_CSV, load_sweep
 
-    path = _resolve(args.sweep, "sweep")
+    path = _resolve(args.sweep)
     sweep = load_sweep(path)
     out = Path(args.out) if args.out else Path("outputs") / path.stem
     res = run_sweep(sweep, out, executor=args.executor, workers=args.workers, address=args.address)

@@ -46,7 +46,7 @@ def _closest(name: str, names) -> str:
     return f" (did you mean {words}?)"
 
 
-def resolve(name, kind: str = "scene") -> Path:
+def resolve(name, kind: str | None = "scene") -> Path:
     """The file a scene or sweep argument names: a file path, or a shipped name.
 
     Parameters
@@ -55,8 +55,9 @@ def resolve(name, kind: str = "scene") -> Path:
         A file; or the name of a shipped file (``"classic_quarter"``, with or
         without ``.toml``), looked up when no file of that name exists here. A
         folder of that name (an earlier run's output, say) does not hide it.
-    kind : {"scene", "sweep"}
-        What the caller wants: the did-you-mean names the shipped files of this kind.
+    kind : {"scene", "sweep"} or None
+        What the caller wants: the did-you-mean names the shipped files of this kind
+        (None: of either kind).
 
     Returns
     -------
@@ -80,9 +81,10 @@ def resolve(name, kind: str = "scene") -> Path:
     if p.exists():
         return p  # a folder: reading it says so
     kinds = _kinds()
-    names = [n for n, (k, _) in kinds.items() if k == kind] or list(kinds)
+    names = [n for n, (k, _) in kinds.items() if kind in (k, None)] or list(kinds)
     raise SceneError(
-        f"{name}: no such file, and no shipped {kind} of that name{_closest(stem, names)}; "
+        f"{name}: no such file, and no shipped {kind or 'scene or sweep'} of that name"
+        f"{_closest(stem, names)}; "
         "`ctrt-sim scenes` lists them",
         source=str(name),
     )
