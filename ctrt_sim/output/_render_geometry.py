@@ -14,6 +14,10 @@ where it cannot:
   so the coin sinks into the cup as the push stretches the sheet; the coin's
   thickness and the cup's depth, unless ``[units]`` gives them.
 
+The view is one fixed box for the whole run (:func:`make_world`); a pocket
+deeper than the cup the scene gives is drawn below the cup's bottom, to scale,
+and the frame says so (the model has no cup).
+
 Material marks at fixed material radii ``r`` are placed by the state's own
 mapping: ``R = r/r_c`` on top, ``R(r)`` from the profile under the coin, and at
 developed length ``R(r) - R_h`` from the hole along region 3.
@@ -31,6 +35,8 @@ TC_DEFAULT = 0.14  # coin thickness without [units] (coin radii): an illustratio
 ABOVE = 0.85  # the view's top above the rim (room for the push arrow), coin radii
 BELOW = 0.12  # the view's bottom below the cup's bottom
 SIDE = 0.34  # the view's margin beside the cup
+ARROW_MAX = 0.6  # the push arrow's length at the largest push (coin radii)
+LABEL_ROOM = 0.13  # the view's share kept above the rim for the "held edge" label
 G_MM_S2 = 9810.0  # gravity, mm/s^2
 WRAP_PTS, FOLD_PTS, CONE_PTS, FLAT_PTS = 15, 9, 12, 10
 
@@ -39,12 +45,16 @@ WRAP_PTS, FOLD_PTS, CONE_PTS, FLAT_PTS = 15, 9, 12, 10
 class World:
     """The fixed frame of the picture (coin radii; the rim at ``z = 0``).
 
+    Decided once per run, from every drawn state, before any frame is drawn
+    (:func:`make_world`); no frame moves it.
+
     Attributes
     ----------
     R_cup : float
         Inner radius of the cup's rim, where the held edge is drawn.
     depth : float
-        Depth of the cup's bottom below the rim.
+        Depth of the cup's bottom below the rim: ``cup_depth_mm`` as given, or an
+        illustration when ``[units]`` does not give it.
     tc : float
         Coin thickness.
     gap : float
@@ -53,8 +63,12 @@ class World:
         Where region 3 leaves the flat run under the coin and rises to the rim.
     tc_given, depth_given : bool
         Whether ``[units]`` gave the coin's thickness and the cup's depth.
-    deepened : bool
-        The given cup is too shallow for the push (the model has no cup): drawn deeper.
+    z_low : float
+        The sheet's deepest point over the run (``<= 0``): the pocket's depth is ``-z_low``.
+    box : tuple of float
+        The view ``(x0, x1, z0, z1)``, the same for every frame, equal scales on
+        both axes: it holds the cup, the sheet of every drawn state, the push
+        arrow and the coin's whole path.
     """
 
     R_cup: float
@@ -64,7 +78,13 @@ class World:
     R_bend: float
     tc_given: bool = False
     depth_given: bool = False
-    deepened: bool = False
+    z_low: float = 0.0
+    box: tuple = (-1.6, 1.6, -2.5, ABOVE)
+
+    @property
+    def below_cup(self) -> bool:
+        """The pocket reaches deeper than the cup's bottom (the model has no cup)."""
+        return self.z_low < -self.depth - 1e-9
 
 
 def coin_thickness(units) -> tuple[float, bool]:
@@ -79,26 +99,62 @@ def fit_depth(R_cup: float, aspect: float) -> float:
     return 2 * (R_cup + SIDE) * aspect - ABOVE - BELOW
 
 
-def make_world(units, rims, R_hs, r_m: float, aspect: float = 1.0) -> World:
-    """The picture's frame for states with rim radii ``rims`` and hole radii ``R_hs``.
+def view_box(R_cup: float, top: float, low: float, aspect: float) -> tuple:
+    """The view ``(x0, x1, z0, z1)`` of height/width ``aspect`` (equal scales) from
+    ``top`` down to at least ``low``, at least the cup's width plus margins."""
+    half = R_cup + SIDE
+    height = top - low
+    if height > 2 * half * aspect:  # deeper than wide: widen
+        half = height / (2 * aspect)
+    return (-half, half, top - 2 * half * aspect, top)
 
-    The cup's rim radius is the smallest ``R(r_m)`` of the run (the sheet at its
-    least stretched is flat across the cup); its depth comes from ``[units]``
-    (``cup_depth_mm``) or is an illustration that fills the view (of height /
-    width ``aspect``) and is deep enough for the deepest coin.
+
+def make_world(units, rims, R_hs, r_m: float, aspect: float = 1.0) -> World:
+    """The picture's fixed frame for states with rim radii ``rims`` and hole radii ``R_hs``.
+
+    Parameters
+    ----------
+    units : Units or None
+        ``[units]``: ``cup_depth_mm`` is drawn as given (to scale, in coin radii);
+        without it the cup's depth is an illustration that fills the view and
+        holds the deepest pocket.
+    rims, R_hs : sequence of float
+        ``R(r_m)`` and ``R_h`` of every state drawn (coin radii).
+    r_m : float
+        The held edge's material radius (the rim when no state is drawn).
+    aspect : float
+        Height / width of the view on the figure.
+
+    Returns
+    -------
+    World
+        The cup's rim radius is the smallest ``R(r_m)`` of the run (the sheet at
+        its least stretched is flat across the cup). A pocket deeper than a given
+        cup is drawn below the cup's bottom (``World.below_cup``), never by
+        deepening the cup.
     """
     tc, tc_given = coin_thickness(units)
     R_bend = 1.0 + tc / 2 + 1.5 * GAP
     R_cup = max(min(rims) if len(rims) else r_m, R_bend + 0.02)
     w = World(R_cup, 1.0, tc, GAP, R_bend, tc_given)
     zs = [coin_z(a, b, w) for a, b in zip(R_hs, rims, strict=True)]
-    need = -min(zs, default=tc / 2) + tc / 2 + 0.05
-    if units is not None and units.cup_depth_mm:
-        given = units.cup_depth_mm / units.coin_radius_mm
-        depth = max(given, need)
-        return World(R_cup, depth, tc, GAP, R_bend, tc_given, True, depth > given)
-    fit = fit_depth(R_cup, aspect)
-    return World(R_cup, fit if need + 0.5 <= fit else need + 0.8, tc, GAP, R_bend, tc_given)
+    z_top = max(zs, default=tc / 2 + 1.5 * GAP)
+    z_low = min(min(zs, default=z_top) - tc / 2 - 1.5 * GAP, 0.0)  # region 3's flat run
+    given = units is not None and bool(units.cup_depth_mm)
+    if given:
+        depth = units.cup_depth_mm / units.coin_radius_mm
+    else:
+        fit = fit_depth(R_cup, aspect)
+        depth = fit if -z_low + 0.55 <= fit else -z_low + 0.85
+    low = min(-depth, z_low) - BELOW
+    top = max(
+        ABOVE,
+        z_top + tc / 2 + GAP + ARROW_MAX + 0.1,  # the push arrow at full length
+        -LABEL_ROOM * low / (1 - LABEL_ROOM),  # the label, in a deep view
+        LABEL_ROOM * 2 * (R_cup + SIDE) * aspect,  # the label, in a wide view
+    )
+    box = view_box(R_cup, top, low, aspect)
+    return World(R_cup, depth, tc, GAP, R_bend, tc_given, given, z_low, box)
 
 
 def coin_z(R_h: float, rim: float, w: World) -> float:

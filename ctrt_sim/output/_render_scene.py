@@ -3,9 +3,9 @@
 matplotlib artists for the cross-section drawn by :mod:`._render_geometry`. The
 static parts (cup, axes, the coin in the zoom) are drawn once; the moving
 parts are ``animated`` artists updated from precomputed arrays each frame.
-The main view is fixed (the cup keeps its size): a deeper cup is shown whole
-(zoomed out); when a very deep push takes the coin far below the rim, the view
-steps down after the coin and says where the rim is.
+The main view is one fixed box for the whole run (``World.box``, decided by
+:func:`~._render_geometry.make_world` before any frame is drawn): the cup as the
+scene gives it, every drawn state's sheet and the coin's whole path.
 """
 
 from __future__ import annotations
@@ -21,9 +21,7 @@ MAIN_EVERY = 10  # the main view shows every 10th mark (every 0.1)
 LABEL_EVERY = 5  # the zoom labels every 5th mark
 INSET_X = (0.70, 1.27)  # zoom window, coin radii
 INSET_Z0 = -0.22  # its bottom, relative to the coin's centre
-ARROW_MAX = 0.6  # arrow length at the largest push (coin radii)
-ZOOM_MAX = 1.8  # a cup up to this much deeper than the view is shown whole; deeper: the view pans
-ABOVE, BELOW, SIDE = geo.ABOVE, geo.BELOW, geo.SIDE
+ARROW_MAX = geo.ARROW_MAX  # arrow length at the largest push (coin radii)
 N_LABELS = 12
 SHEET_KW = dict(cmap="viridis", capstyle="round", joinstyle="round", animated=True)
 MARK_KW = dict(ls="none", marker="o", mfc="k", mec="w", animated=True)
@@ -93,17 +91,9 @@ class SceneView:
         from matplotlib.patches import Rectangle
 
         ax, w = self.ax, self.w
-        aspect = box_aspect(ax)
-        half = w.R_cup + SIDE
-        self.span = 2 * half * aspect
-        total = w.depth + ABOVE + BELOW
-        if self.span < total <= ZOOM_MAX * self.span:  # a deeper cup: the view zooms out
-            self.span, half = total, total / (2 * aspect)
-        self.bottom = -w.depth - BELOW
-        self.pan = ABOVE - self.span > self.bottom + 1e-9
-        self.top = ABOVE
-        ax.set_xlim(-half, half)
-        ax.set_ylim(ABOVE - self.span, ABOVE)
+        x0, x1, z0, z1 = w.box
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(z0, z1)
         ax.set_xlabel("radius R / R_c" + ("   (top: mm)" if self.units else ""))
         ax.set_ylabel("height z / R_c (rim: z = 0)")
         glass = dict(color="#6d8fae", lw=3, solid_capstyle="butt")
@@ -112,7 +102,18 @@ class SceneView:
             ax.plot([s * xw, s * xw], [0, -w.depth], **glass)
             ax.add_patch(Rectangle((s * xw - 0.05, -0.03), 0.1, 0.06, color="0.15", zorder=5))
         ax.plot([-xw, xw], [-w.depth, -w.depth], **glass)
-        ax.text(w.R_cup + 0.19, 0.05, "held\nedge", fontsize=9, va="bottom", ha="center")
+        ax.annotate(  # just above the rim post, whatever the view's scale
+            "held\nedge",
+            (xw, 0.03),
+            xytext=(0, 4),
+            textcoords="offset points",
+            fontsize=9,
+            va="bottom",
+            ha="center",
+        )
+        if w.depth_given:  # the cup's bottom as the scene gives it
+            mm = f"{self.units.cup_depth_mm:g} mm"
+            ax.text(xw + 0.08, -w.depth, f"bottom\n{mm}", fontsize=8, va="bottom")
         if self.units:
             mm = self.units.coin_radius_mm
             ax.secondary_xaxis("top", functions=(lambda v: v * mm, lambda v: v / mm))
@@ -169,7 +170,6 @@ class SceneView:
 
         self.push_txt = txt(ax, (-0.1, 0), ax.transData, ha="right", va="center", color="#c0392b")
         self.push_txt.set_text("push")
-        self.off_txt = txt(ax, (0.5, 0.985), ax.transAxes, ha="center", va="top", background="w")
         self.note = txt(axi, (0.97, 0.97), axi.transAxes, ha="right", va="top")
         self.labels = [
             txt(axi, (0, 0), axi.transData, ha="center", clip=axi) for _ in range(N_LABELS)
@@ -184,7 +184,6 @@ class SceneView:
             self.redm,
             self.arrow,
             self.push_txt,
-            self.off_txt,
             self.isheet,
             self.imarks,
             self.ibig,
@@ -192,25 +191,6 @@ class SceneView:
             self.note,
             *self.labels,
         ]
-
-    def reset(self):
-        """Back to the starting view (the rim at the top)."""
-        self.top = ABOVE
-        self.ax.set_ylim(ABOVE - self.span, ABOVE)
-
-    def follow(self, zc: float) -> bool:
-        """Step the main view down after a deep coin; True if the view moved."""
-        if not self.pan:
-            return False
-        top = self.top
-        if zc - self.w.tc < top - 0.8 * self.span or zc > top - 0.15:
-            top = min(ABOVE, zc + 0.35 * self.span)
-        top = max(top, self.bottom + self.span)
-        if abs(top - self.top) < 1e-9:
-            return False
-        self.top = top
-        self.ax.set_ylim(top - self.span, top)
-        return True
 
     def show_state(self, d: Drawn, T: float, T_peak: float):
         """Draw a folded state ``d`` pushed with edge tension ``T`` (T0)."""
@@ -228,10 +208,6 @@ class SceneView:
         self.arrow.set_positions((0, tip + L), (0, tip))
         self.push_txt.set_position((-0.1, tip + 0.6 * L))
         self.note.set_text("")
-        far = self.top < 0
-        self.off_txt.set_text(
-            f"↑ the rim (held edge): {-d.zc:.1f} R_c above the coin" if far else ""
-        )
 
     def _marks(self, mx, mz, zc, reg):
         ev, red = self.every, self.red
@@ -278,7 +254,3 @@ class SceneView:
         self.arrow.set_visible(False)
         self.push_txt.set_visible(False)
         self.note.set_text(what)
-        far = self.top < 0
-        self.off_txt.set_text(
-            f"↑ the relaxed sheet is at the rim, {-zc_coin:.1f} R_c up" if far else ""
-        )

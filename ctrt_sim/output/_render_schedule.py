@@ -53,7 +53,8 @@ class Frame:
     sub : tuple of int or None
         ``(k, N)``: sub-state ``k`` of ``N`` of a quasi-static cascade.
     fall : float or None
-        Fraction of the fall's duration done (fall and end frames).
+        Fraction of the fall's duration done (fall and end frames); None on the
+        end frame of a coin that has nowhere to fall.
     fall_t : float or None
         Time since the ejection (s), when the fall has a time scale.
     """
@@ -139,7 +140,7 @@ def stick_slow(rows, eps, fps) -> float:
     return 1.0 / round_up(total * fps / MAX_STICK_FRAMES)
 
 
-def schedule(rows, fps: int, fall_s: float | None = None) -> list[Frame]:
+def schedule(rows, fps: int, fall_s: float | None = None, falls: bool = True) -> list[Frame]:
     """The frames of a run with rows ``rows`` at ``fps`` frames per second of real time.
 
     Parameters
@@ -150,6 +151,9 @@ def schedule(rows, fps: int, fall_s: float | None = None) -> list[Frame]:
         Frames per second when the clock runs in real time.
     fall_s : float or None
         Free-fall time of the coin after an ejection (s); None: an illustration.
+    falls : bool
+        False: the coin has nowhere to fall (let go below the cup's bottom): no
+        fall frames, and the end frame's ``fall`` is None.
 
     Returns
     -------
@@ -168,7 +172,9 @@ def schedule(rows, fps: int, fall_s: float | None = None) -> list[Frame]:
             d = rows[b]["t_s"] - rows[a]["t_s"]
             slow = 1.0 if d >= SLIP_WALL_S or d <= 0 else round_up(SLIP_WALL_S / d)
             frames += _timed(rows, a, b, slow, fps, str(kind), t_next)
-    if eps and eps[-1][0] == Phase.EJECTED:
+    if eps and eps[-1][0] == Phase.EJECTED and not falls:
+        frames.append(Frame(None, "end", END_HOLD_MS, None))
+    elif eps and eps[-1][0] == Phase.EJECTED:
         frames += _fall(fall_s, fps)
         frames.append(Frame(None, "end", END_HOLD_MS, None, fall=1.0, fall_t=fall_s))
     elif frames:

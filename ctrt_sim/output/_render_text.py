@@ -24,6 +24,7 @@ END_BANNER = {  # the last frame of a run whose push ran to its end
     StopReason.SLIPPING: "END OF PUSH: still slipping, the coin is held",
 }
 MAX_NAME = 60
+NOTE_WIDTH = 150  # characters per line of the caption's notes
 
 
 def title_lines(sc) -> tuple[str, str]:
@@ -59,6 +60,8 @@ def banner(frame, res, after_restick: bool, back: bool, now: str = "") -> tuple[
         txt = "CREEP: the rubber creeps round the edge as the push rises"
     elif k == "fall":
         txt = "EJECTED: the pocket lets go, the coin falls"
+    elif res.ejected and frame.fall is None:
+        txt = "THROUGH THE RUBBER: let go below the cup's bottom"
     elif res.ejected:
         txt = "THROUGH THE RUBBER: the coin lies in the cup"
     else:
@@ -71,8 +74,12 @@ def banner(frame, res, after_restick: bool, back: bool, now: str = "") -> tuple[
     return txt, PHASE_COLOR[k]
 
 
-def clock(frame, t: float, t_ej: float | None, world=None, units=None) -> str:
-    """How the frame's time relates to the simulated time."""
+def clock(frame, t: float, t_ej: float | None, world=None, units=None, drop=None) -> str:
+    """How the frame's time relates to the simulated time.
+
+    ``drop`` is the coin's fall after the ejection (coin radii, 0: none); the fall
+    time on the frames is its free fall, ``sqrt(2 drop / g)``.
+    """
     k, s = frame.kind, frame.slow
     if k == "stick":
         pace = "real time" if s == 1 else f"played {1 / s:g}x faster"
@@ -87,12 +94,21 @@ def clock(frame, t: float, t_ej: float | None, world=None, units=None) -> str:
         if frame.fall_t is None:
             return f"fall after t = {t_ej:.4f} s: an illustration (no [units]: no time scale)"
         return f"t = {t_ej:.4f} s + {1000 * frame.fall_t:.0f} ms of free fall (slowed down {s:g}x)"
-    if frame.row is None and frame.fall_t is not None:
-        out = f"the coin reached the bottom {1000 * frame.fall_t:.0f} ms after the ejection"
-        if world is not None and units is not None and not world.depth_given:
-            out += f" (cup {world.depth * units.coin_radius_mm:.0f} mm deep, assumed)"
-        return out
+    if frame.row is None and frame.fall is None:
+        return f"t = {t_ej:.4f} s: let go below the cup's bottom, no fall (see the note)"
+    if frame.row is None and drop is not None:
+        return _landed(frame, drop, world, units)
     return f"t = {t:.3f} s: the end"
+
+
+def _landed(frame, drop: float, world, units) -> str:
+    if units is None or frame.fall_t is None:
+        return f"the coin fell {drop:.2f} R_c to the cup's bottom (no [units]: no time scale)"
+    out = (
+        f"the coin fell {drop * units.coin_radius_mm:.1f} mm to the cup's bottom: "
+        f"{1000 * frame.fall_t:.0f} ms of free fall"
+    )
+    return out + (" (cup depth assumed)" if world is not None and not world.depth_given else "")
 
 
 def state_lines(row, e, zc: float, units) -> str:
@@ -119,17 +135,63 @@ def state_lines(row, e, zc: float, units) -> str:
     return "\n".join(lines)
 
 
-def caption(world, units, r_c0: float) -> str:
-    """What is drawn to scale and what is a drawing choice (three lines)."""
+def scale_notes(world, units, drop: float | None, z_ej: float = 0.0) -> list[str]:
+    """What the frame cannot draw as the scene gives it, one short sentence each.
+
+    Parameters
+    ----------
+    world : World
+        The frame (coin radii).
+    units : Units or None
+        ``[units]``.
+    drop : float or None
+        The coin's fall after the ejection (coin radii); None without an ejection.
+    z_ej : float
+        The coin's centre at the ejection (coin radii).
+
+    Returns
+    -------
+    list of str
+        Empty when the coin's thickness and the cup's depth are the scene's and
+        the pocket stays inside the cup.
+    """
+    mm = units.coin_radius_mm if units is not None else None
+    out = []
+    if not world.tc_given:
+        why = "no coin_thickness_mm" if units else "no [units]"
+        size = f"{world.tc:.2g} R_c" + (f" = {world.tc * mm:.2g} mm" if mm else "")
+        out.append(f"not to scale: the coin's thickness ({why}: drawn {size})")
+    if not world.depth_given:
+        why = "no cup_depth_mm" if units else "no [units]"
+        size = f"{world.depth:.2g} R_c" + (f" = {world.depth * mm:.0f} mm" if mm else "")
+        fall = "; the fall time assumes it" if mm and drop else ""
+        out.append(f"not to scale: the cup's depth ({why}: drawn {size}{fall})")
+    elif world.below_cup:
+        note = (
+            f"cup {units.cup_depth_mm:g} mm as given; the pocket reaches "
+            f"{-world.z_low * mm:.0f} mm: drawn below the cup's bottom"
+        )
+        if drop == 0.0:
+            below = (-world.depth - (z_ej - world.tc / 2)) * mm
+            note += f"; the coin is let go {below:.0f} mm below it: no fall"
+        out.append(note)
+    return out
+
+
+def caption(world, units, r_c0: float, notes=()) -> str:
+    """What is drawn to scale, the drawing choices (two lines) and the run's notes
+    (what is not drawn as the scene gives it, wrapped, at most two lines)."""
+    import textwrap
+
     scale = ["coin radius" + (" and thickness" if world.tc_given else "")]
     if world.depth_given:
-        scale.append("cup depth" + (" (deepened to fit)" if world.deepened else ""))
-    choice = ["region 3 as a cone to a fixed rim (the model's sheet is flat)", "layers drawn apart"]
-    choice += [] if world.tc_given else ["coin thickness"]
-    choice += [] if world.depth_given else ["cup depth"]
-    return (
+        scale.append(f"cup depth ({units.cup_depth_mm:g} mm)")
+    lines = [
         f"To scale, in coin radii R_c: {', '.join(scale)}, R(r) on and under the coin, "
-        "the hole R_h, region 3's developed length.\n"
-        f"Dots: marks at fixed material radii r (red: r = {r_c0:g}, on the coin's edge at t = 0).\n"
-        f"Drawing choices: {', '.join(choice)}, arrow length ~ T_ext."
-    )
+        "the hole R_h, region 3's developed length.",
+        f"Dots: fixed material radii r (red: r = {r_c0:g}, on the coin's edge at t = 0). "
+        "Drawing choices: region 3 as a cone to a fixed rim, layers apart, arrow ~ T_ext.",
+    ]
+    if notes:
+        lines += textwrap.wrap("Note: " + "; ".join(notes) + ".", NOTE_WIDTH)
+    return "\n".join(lines)

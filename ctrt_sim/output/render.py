@@ -18,6 +18,7 @@ them. matplotlib, imageio and PIL are imported only when rendering.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +27,7 @@ from .. import _progress
 from ..sim.kinds import EventKind
 from . import _render_geometry as geo
 from ._render_schedule import END_HOLD_MS, Frame, event_rows, schedule
+from ._render_text import scale_notes
 
 N_PROF = 30  # profile points per region of each drawn state
 LOG_BELOW = 0.3  # a thinner sheet gets a logarithmic colour scale
@@ -41,7 +43,7 @@ RC = {
 RECTS = {
     "main": [0.072, 0.205, 0.33, 0.57],
     "inset": [0.462, 0.48, 0.215, 0.275],
-    "cbar": [0.47, 0.195, 0.2, 0.022],
+    "cbar": [0.47, 0.21, 0.2, 0.022],
     "push": [0.77, 0.555, 0.172, 0.22],
     "mu": [0.77, 0.205, 0.172, 0.22],
 }
@@ -66,9 +68,17 @@ class Plan:
     ev_rows : list of int
         The row from which each event is shown.
     z_ej, z_floor : float
-        The coin's height at the ejection and at rest on the cup's bottom.
+        The coin's height at the ejection and at rest after it: on the cup's
+        bottom, or where it was let go when that is below the bottom (no fall).
     t_ej : float or None
         Time of the ejection (s).
+    drop : float or None
+        How far the coin falls after the ejection (coin radii): ``z_ej - z_floor``,
+        0 when it is let go below the cup's bottom; None without an ejection.
+    fall_s : float or None
+        Its free-fall time ``sqrt(2 drop / g)`` (s), with ``[units]`` and a drop.
+    notes : list of str
+        What the frame cannot draw as the scene gives it (see :func:`animation_notes`).
     """
 
     frames: list
@@ -80,6 +90,9 @@ class Plan:
     z_ej: float
     z_floor: float
     t_ej: float | None
+    drop: float | None = None
+    fall_s: float | None = None
+    notes: list = dataclasses.field(default_factory=list)
 
 
 def _state(res, i):
@@ -117,9 +130,11 @@ def make_plan(res, fps: int) -> Plan:
     r_marks = geo.marks(MARK_STEP, sc.r_m)
     dr = {i: drawn(res.states[i], profs[i], w, r_marks) for i in need}
     z_ej = dr[need[-1]].zc if need else w.tc / 2
-    z_floor = -w.depth + w.tc / 2
-    fall_s = geo.fall_time_s(z_ej - z_floor, sc.units) if res.ejected else None
-    frames = [f for f in schedule(rows, fps, fall_s) if f.row is None or f.row in dr]
+    drop = max(z_ej - (-w.depth + w.tc / 2), 0.0) if res.ejected else None
+    z_floor = z_ej - (drop or 0.0)
+    fall_s = geo.fall_time_s(drop, sc.units) if drop else None
+    sched = schedule(rows, fps, fall_s, falls=drop is None or drop > 0)
+    frames = [f for f in sched if f.row is None or f.row in dr]
     if not frames:  # nothing was solved: one frame of the empty cup
         frames = [Frame(None, "end", END_HOLD_MS, None, fall=1.0)]
     h_min = min((float(np.min(p.thickness)) for p in profs.values()), default=0.1)
@@ -135,6 +150,9 @@ def make_plan(res, fps: int) -> Plan:
         z_ej,
         z_floor,
         None if ej is None else ej.t,
+        drop,
+        fall_s,
+        scale_notes(w, sc.units, drop, z_ej),
     )
 
 
@@ -154,7 +172,29 @@ def caption_text(res, plan: Plan) -> str:
     """
     from ._render_text import caption
 
-    return caption(plan.world, res.scene.units, res.scene.r_c)
+    return caption(plan.world, res.scene.units, res.scene.r_c, plan.notes)
+
+
+def animation_notes(res, fps: int = 20) -> list[str]:
+    """What the animation of ``res`` cannot draw as the scene gives it, one line each.
+
+    The same words stand on every frame (the caption's last line). Empty when the
+    cup, the coin and the pocket are all drawn as the scene gives them.
+
+    Parameters
+    ----------
+    res : Result
+        A finished run.
+    fps : int
+        Frames per second of the clock (as for :func:`render_animation`).
+
+    Returns
+    -------
+    list of str
+        E.g. ``"cup 45 mm as given; the pocket reaches 124 mm: drawn below the
+        cup's bottom"``, or ``"not to scale: the coin's thickness ..."``.
+    """
+    return list(make_plan(res, fps).notes)
 
 
 def thickness_ticks(h_min: float) -> list[float]:
@@ -245,31 +285,30 @@ class Movie:
             else {"t_s": 0.0, "T_ext_T0": 0.0, "r_c": self.res.scene.r_c}
         )
         units = self.res.scene.units
-        self.clock.set_text(clock(f, row["t_s"], self.plan.t_ej, self.plan.world, units))
+        p = self.plan
+        self.clock.set_text(clock(f, row["t_s"], p.t_ej, p.world, units, p.drop))
         e = _state(self.res, i) if d is not None else None
         self.state.set_text(state_lines(row, e, d.zc if d else 0.0, self.res.scene.units))
 
-    def update(self, f: Frame) -> bool:
-        """Set every moving artist for frame ``f``; True if the background must be redrawn."""
+    def update(self, f: Frame) -> None:
+        """Set every moving artist for frame ``f`` (the view itself never moves)."""
         p, last = self.plan, max(len(self.res.rows) - 1, 0)
         i = last if f.row is None else f.row
         d = p.drawn.get(f.row) if f.row is not None else None
         if d is not None:
-            moved = self.scene.follow(d.zc)
             self.scene.show_state(d, self.res.rows[i]["T_ext_T0"], p.T_peak)
         else:
             z = geo.fall_z(p.z_ej, p.z_floor, f.fall or 0.0) if self.res.ejected else p.z_ej
-            moved = self.scene.follow(z)
             note = "the coin is free of the rubber" if self.res.ejected else ""
             self.scene.show_relaxed(z, self.res.scene.r_m, note)
         if self.res.rows:
             self.panels.update(i)
         self._words(f, i, d)
-        return moved
 
     def render(self, f: Frame) -> np.ndarray:
         """The RGBA image of frame ``f`` (a copy of the canvas)."""
-        if self.update(f) or self.bg is None:
+        self.update(f)
+        if self.bg is None:
             self.canvas.draw()
             self.bg = self.canvas.copy_from_bbox(self.fig.bbox)
         else:
@@ -288,7 +327,7 @@ def palette_samples(frames) -> list[int]:
     return sorted({0, n - 1, n // 2, *kinds.values()})
 
 
-def render_animation(res, path, fps: int = 20, dpi: int = 100) -> None:
+def render_animation(res, path, fps: int = 20, dpi: int = 100) -> list[str]:
     """Render a run to an animation, GIF or MP4 by the file's extension.
 
     Parameters
@@ -302,6 +341,12 @@ def render_animation(res, path, fps: int = 20, dpi: int = 100) -> None:
         Frames per second while the clock runs in real time.
     dpi : int
         Resolution: the frame is 10.4 x 5.76 inches (1040 x 576 pixels at 100 dpi).
+
+    Returns
+    -------
+    list of str
+        The notes the frames carry: what is not drawn as the scene gives it
+        (:func:`animation_notes`), for the caller to say once.
     """
     import matplotlib
 
@@ -314,8 +359,6 @@ def render_animation(res, path, fps: int = 20, dpi: int = 100) -> None:
         try:
             if gif:
                 pal = palette([movie.render(plan.frames[k]) for k in palette_samples(plan.frames)])
-                movie.scene.reset()
-                movie.bg = None
                 out = GifWriter(path, pal)
             else:
                 out = Mp4Writer(path, fps)
@@ -327,3 +370,4 @@ def render_animation(res, path, fps: int = 20, dpi: int = 100) -> None:
             out.close()
         finally:
             movie.fig.clear()
+    return list(plan.notes)

@@ -119,8 +119,8 @@ def test_no_text_overlaps_on_more_shipped_scenes(name, scenarios):
 )
 def test_no_text_overlaps_at_extreme_stretch(args):
     m = _check(simulate(_synthetic(*args)))
-    if args[:2] == (0.05, 0.6):  # a deep push: the view follows the coin and says where the rim is
-        assert m.scene.pan
+    z0, z1 = m.scene.ax.get_ylim()  # a deep push: the fixed view holds the whole pocket
+    assert all(z0 <= d.z.min() and d.z.max() <= z1 for d in m.plan.drawn.values())
 
 
 @pytest.mark.slow
