@@ -175,26 +175,26 @@ def _cmd_bench(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    """A bad sweep file raises :class:`SceneError` before anything is written."""
+    """A bad sweep file raises :class:`SceneError` before anything is written. Ctrl-C or
+    SIGTERM: exit 130 with one line naming what ``sweep.csv`` kept (a re-run resumes)."""
+    from .sweep.report import grid_line, interrupted_line
     from .sweep.run import run_sweep
-    from .sweep.spec import SWEEP_CSV, load_sweep
+    from .sweep.spec import load_sweep
 
     path = _resolve(args.sweep)
     sweep = load_sweep(path)
     out = Path(args.out) if args.out else Path("outputs") / path.stem
-    res = run_sweep(sweep, out, executor=args.executor, workers=args.workers, address=args.address)
+    try:
+        res = run_sweep(
+            sweep, out, executor=args.executor, workers=args.workers, address=args.address
+        )
+    except KeyboardInterrupt as e:
+        print(f"ctrt-sim: {interrupted_line(getattr(e, 'run', None))}", file=sys.stderr)
+        return 130
     for w in res.warnings:
         print(f"ctrt-sim: warning: {w}", file=sys.stderr)
     if sweep.keys:
-        st: dict[str, int] = {}
-        for r in res.rows.values():
-            st[r["status"]] = st.get(r["status"], 0) + 1
-        where = "on Dask" if args.executor == "dask" else "locally"
-        print(
-            f"{sweep.name}: {len(res.rows)} points ({len(res.computed)} computed {where}, "
-            f"{len(res.skipped)} already in {SWEEP_CSV}): "
-            + ", ".join(f"{n} {s}" for s, n in sorted(st.items()))
-        )
+        print(grid_line(res, "on Dask" if args.executor == "dask" else "locally"))
     if res.map_seconds:
         workers = getattr(res, "map_workers", 1) or 1
         print(

@@ -94,8 +94,17 @@ def run_local(tasks, workers, run, record):
                 else:
                     suspects.update(t[0] for t in broken)
                     pending.extendleft(reversed(broken))
+    except KeyboardInterrupt:  # the points in flight are abandoned (a re-run computes them)
+        _terminate(pool)
+        raise
     finally:
         pool.shutdown(wait=not running, cancel_futures=True)
+
+
+def _terminate(pool) -> None:
+    """Stop the pool's worker processes now, not after their points finish."""
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        proc.terminate()
 
 
 def dask_client(address: str | None):

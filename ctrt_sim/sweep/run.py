@@ -9,26 +9,48 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import _progress
+from .._version import __version__
 from ..errors import CannotHoldError, CtrtError, NoEquilibriumError, SceneError
 from ..model.equilibrium import release_tension
 from ..output.writers import atomic_write, write_text
+from ..sim.kinds import StopReason
 from ..sim.scene import scene_from_dict
 from ..sim.stepper import simulate
-from . import executors
+from . import executors, reuse
+from ._signals import sigterm_as_interrupt
 from .spec import MAP_CSV, MAP_PNG, RESULT_COLUMNS, SUMMARY_JSON, SWEEP_CSV, SWEEP_PNG, Sweep, cell
 from .table import Table
 
 
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or SIGTERM) during :func:`run_sweep`; ``run`` (a :class:`SweepRun`) says
+    what was kept: ``sweep.csv`` holds whole rows only and a re-run resumes from them."""
+
+    def __init__(self, run):
+        super().__init__()
+        self.run = run
+
+
 @dataclass
 class SweepRun:
-    """What :func:`run_sweep` did: ``rows`` (key -> CSV row dict, as strings), the keys
-    computed now and those found already done in the CSV."""
+    """What :func:`run_sweep` did: ``rows`` (key -> CSV row dict, as strings, as on disk),
+    the keys ``computed`` now and ``reused``, ``why`` each computed point was (key ->
+    reason), the old rows ``set_aside`` (reason -> count) into ``stale``, and whether it
+    was ``interrupted`` (then ``stage`` says where: ``prepare``, ``grid``, ``plot`` or
+    ``map``)."""
 
     sweep: Sweep
     out: Path
     rows: dict = field(default_factory=dict)
     computed: list = field(default_factory=list)
-    skipped: list = field(default_factory=list)
+    reused: list = field(default_factory=list)
+    why: dict = field(default_factory=dict)
+    set_aside: dict = field(default_factory=dict)
+    stale: Path | None = None
+    damaged: int = 0
+    n_points: int = 0
+    interrupted: bool = False
+    stage: str = "prepare"
     wall_s: float = 0.0
     written: list = field(default_factory=list)
     map_seconds: dict = field(default_factory=dict)
@@ -110,8 +132,12 @@ def run_sweep(
     plots: bool = True,
     run=run_point,
 ) -> SweepRun:
-    """Run the grid of ``sweep`` into ``out`` (resuming from ``out/sweep.csv``) and, with
-    a ``[map]``, the map.
+    """Run the grid of ``sweep`` into ``out`` (reusing the rows of ``out/sweep.csv`` whose
+    input is unchanged, see :mod:`ctrt_sim.sweep.reuse`) and, with a ``[map]``, the map.
+
+    Every other file the sweep writes is removed first and written afresh. Ctrl-C or
+    SIGTERM stops the sweep: ``sweep.csv`` keeps the finished points (whole lines),
+    ``sweep_summary.json`` says ``"interrupted": true``, and a re-run resumes.
 
     Parameters
     ----------
@@ -141,6 +167,8 @@ def run_sweep(
     ------
     CtrtError
         Bad ``workers`` or ``executor``, an unreachable cluster, or a CSV of another sweep.
+    SweepInterrupted
+        Ctrl-C or SIGTERM (a :class:`KeyboardInterrupt`); its ``run`` says what was kept.
     """
     out = Path(out)
     t0 = time.perf_counter()
@@ -151,17 +179,48 @@ def run_sweep(
         raise CtrtError(f"--workers = {workers!r}: must be a whole number >= 1", key="workers")
     if executor not in ("local", "dask"):
         raise CtrtError(f"--executor {executor!r}: must be local or dask", key="executor")
+    with sigterm_as_interrupt():
+        try:
+            _run(sweep, out, res, executor, workers, address, client, plots, run)
+        except KeyboardInterrupt:
+            res.interrupted = True
+            res.wall_s = time.perf_counter() - t0
+            if res.stage != "prepare":  # old outputs are gone: say what is there now
+                res.rows = _disk_rows(res)
+                res.written.append(_write_summary(res, res.rows))
+            raise SweepInterrupted(res) from None
+    res.wall_s = time.perf_counter() - t0
+    res.written.append(_write_summary(res, _disk_rows(res)))
+    return res
+
+
+def _run(sweep, out, res, executor, workers, address, client, plots, run):
+    table = pl = None
     if sweep.keys:
-        _run_grid(sweep, out, res, executor, workers, address, client, run)
+        table = Table(out / SWEEP_CSV, sweep.keys)
+        table.read()  # a CSV of another sweep stops here, before anything is written
+        pl = reuse.plan(sweep, table)
+    for name, mine in (
+        (SUMMARY_JSON, True),
+        (SWEEP_PNG, bool(sweep.keys)),
+        (MAP_CSV, sweep.map is not None),
+        (MAP_PNG, sweep.map is not None),
+    ):
+        if mine:  # nothing of an earlier run survives to look like this one's
+            (out / name).unlink(missing_ok=True)
+    if sweep.keys:
+        _run_grid(sweep, res, table, pl, executor, workers, address, client, run)
         if plots:
             from .plot import plot_sweep  # matplotlib only when plotting
 
+            res.stage = "plot"
             rows = list(res.rows.values())
             res.written.append(atomic_write(out / SWEEP_PNG, lambda p: plot_sweep(sweep, rows, p)))
     if sweep.map is not None:
         from .map import compute_map, write_map_csv
         from .map_plot import plot_map
 
+        res.stage = "map"
         # the map shares its r_c columns among local processes, like the grid's points (on
         # Dask too it runs here: one map is seconds of work, not worth shipping out)
         local = workers or os.cpu_count() or 1
@@ -170,23 +229,19 @@ def run_sweep(
         res.map_wall_s, res.map_workers = m.wall_s, m.workers
         res.written.append(atomic_write(out / MAP_CSV, lambda p: write_map_csv(m, p)))
         res.written.append(atomic_write(out / MAP_PNG, lambda p: plot_map(m, p)))
-    res.wall_s = time.perf_counter() - t0
-    res.written.append(write_text(out / SUMMARY_JSON, json.dumps(_summary(res), indent=2)))
-    return res
+    res.stage = "done"
 
 
-def _run_grid(sweep, out, res, executor, workers, address, client, run):
-    """The grid points not yet in ``out/sweep.csv``, each appended as it finishes."""
-    table = Table(out / SWEEP_CSV, sweep.columns)
-    table.read()  # a CSV of another sweep stops here, before anything is written
-    points = sweep.points()
-    keys = [tuple(cell(v) for v in p) for p in points]
-    todo = [
-        (k, sweep.point_scene(p), f"{sweep.path} [{sweep.label(p)}]")
-        for k, p in zip(keys, points, strict=True)
-        if k not in table.rows
-    ]
-    res.skipped = [k for k in keys if k in table.rows]
+def _run_grid(sweep, res, table, pl, executor, workers, address, client, run):
+    """The grid points not reused from ``sweep.csv``, each appended as it finishes."""
+    res.n_points, res.reused, res.why = len(pl.keys), pl.reused, pl.why
+    res.set_aside, res.damaged = pl.set_aside, table.damaged
+    res.rows = {k: table.rows[k] for k in pl.reused}
+    res.stale = reuse.set_aside(pl, table, res.out)
+    if res.stale is not None:
+        res.written.append(res.stale)
+    res.stage = "grid"  # from here sweep.csv holds only rows of this grid's inputs
+    todo = pl.todo
     own_client = bool(todo) and executor == "dask" and client is None
     if own_client:
         client = executors.dask_client(address)
@@ -194,8 +249,8 @@ def _run_grid(sweep, out, res, executor, workers, address, client, run):
     failed = [0]
 
     def record(key, r):
+        res.rows[key] = table.append(key, r, pl.digests[key])
         res.computed.append(key)
-        table.append(key, r)
         failed[0] += r.get("status") != "ok"
         bar.update(note=f"{failed[0]} failed" if failed[0] else "")
 
@@ -213,25 +268,53 @@ def _run_grid(sweep, out, res, executor, workers, address, client, run):
         table.close()
         if own_client:
             client.close()
-    table.rewrite(keys)
-    res.rows = {k: table.rows[k] for k in keys}
+    table.rewrite(pl.keys)
+    res.rows = {k: table.rows[k] for k in pl.keys}
     res.written.append(table.path)
 
 
-def _summary(res: SweepRun) -> dict:
+def _disk_rows(res: SweepRun) -> dict:
+    """The rows of ``sweep.csv`` as they are on disk (what the summary counts)."""
+    if not res.sweep.keys:
+        return {}
+    table = Table(res.out / SWEEP_CSV, res.sweep.keys)
+    table.read()
+    return table.rows
+
+
+def _write_summary(res: SweepRun, rows: dict) -> Path:
+    """``sweep_summary.json``: its counts are those of ``rows``, the rows on disk."""
+    return write_text(res.out / SUMMARY_JSON, json.dumps(_summary(res, rows), indent=2))
+
+
+def _count(values) -> dict[str, int]:
+    out: dict[str, int] = {}
+    for v in values:
+        out[v] = out.get(v, 0) + 1
+    return dict(sorted(out.items()))
+
+
+def _summary(res: SweepRun, rows: dict) -> dict:
     sw = res.sweep
-    status: dict[str, int] = {}
-    for r in res.rows.values():
-        status[r["status"]] = status.get(r["status"], 0) + 1
+    reused = set(res.reused)
+    now = [k for k in rows if k not in reused]
     return {
         "sweep": sw.name,
         "file": str(sw.path),
         "base": None if sw.base_path is None else str(sw.base_path),
+        "ctrt_sim": __version__,
         "grid": {k: [cell(v) for v in vals] for k, vals in zip(sw.keys, sw.values, strict=True)},
-        "n_points": len(res.rows),
-        "status": status,
-        "computed_now": len(res.computed),
-        "already_done": len(res.skipped),
+        StopReason.INTERRUPTED.value: res.interrupted,  # "interrupted": true or false
+        "n_points": res.n_points,
+        "n_rows": len(rows),
+        "remaining": res.n_points - len(rows),
+        "status": _count(r["status"] for r in rows.values()),
+        "reused": len(rows) - len(now),
+        "computed_now": len(now),
+        "computed_because": _count(res.why.get(k, reuse.NEW) for k in now),
+        "set_aside": res.set_aside,
+        "set_aside_file": None if res.stale is None else str(res.stale),
+        "torn_lines_dropped": res.damaged,
         "map_seconds": res.map_seconds,
         "map_wall_s": res.map_wall_s,
         "map_workers": res.map_workers,

@@ -56,16 +56,20 @@ What is written into ``--out``:
   ``push_peak_T0``, ``released`` (the push reached it: a ``slip_start``),
   ``release_t_s``, ``release_T_ext_T0``, ``ejected``, ``ejection_t_s``,
   ``ejection_r_c``, ``n_events``, ``stop_reason``, ``release_tension_N_per_m`` (with
-  ``[units]``), ``run_time_s`` and ``error``. Every finished point is appended (and
-  flushed) at once; re-running with the same ``--out`` skips the points already there
-  (keyed by their parameter values) and does the rest. Delete rows to recompute them.
+  ``[units]``), ``run_time_s``, ``error`` and ``input_sha256`` (the digest of the
+  point's whole normalised input, see :mod:`ctrt_sim.sweep.reuse`). Every finished point
+  is appended (and flushed) as one whole line at once. Re-running with the same
+  ``--out`` reuses a row only when its point's input digest is the same; changed points
+  are recomputed, and rows of points no longer in the grid (or changed) are moved to
+  ``sweep.stale.csv``. Delete rows to recompute them.
 - ``sweep.png`` (with a ``[grid]``): the release tension and the event times against
   each swept number, one line per combination of the other parameters, and the outcome
   of each push over the plane when exactly two numbers vary; a panel whose values are
   the same at every point (or event times that follow from the release tension alone)
   is not drawn but stated in the title.
 - ``map.csv`` and ``map.png`` (with a ``[map]``): see :mod:`ctrt_sim.sweep.map`.
-- ``sweep_summary.json``: the grid, the number of points by status, timings.
+- ``sweep_summary.json``: the grid, the rows of ``sweep.csv`` by status, what was
+  reused and recomputed and why, whether the sweep was interrupted, timings.
 
 A file with only a ``[map]`` runs no scene and writes no ``sweep.csv`` or ``sweep.png``.
 
@@ -101,6 +105,8 @@ SWEEP_PNG = "sweep.png"
 SUMMARY_JSON = "sweep_summary.json"
 MAP_CSV = "map.csv"
 MAP_PNG = "map.png"
+STALE_CSV = "sweep.stale.csv"  # rows set aside: changed input, or no longer in the grid
+DIGEST_COLUMN = "input_sha256"  # the last column of sweep.csv
 MAX_POINTS = 100_000
 
 RESULT_COLUMNS = [
@@ -144,7 +150,7 @@ class Sweep:
 
     @property
     def columns(self) -> list[str]:
-        return list(self.keys) + RESULT_COLUMNS
+        return list(self.keys) + RESULT_COLUMNS + [DIGEST_COLUMN]
 
     def points(self) -> list[tuple]:
         """Every combination of the grid values, in file order (last key fastest)."""

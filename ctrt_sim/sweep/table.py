@@ -1,4 +1,4 @@
-"""The sweep CSV: resumable, one line per finished point, torn lines ignored."""
+"""The sweep CSV: resumable, one whole line per finished point, torn lines ignored."""
 
 from __future__ import annotations
 
@@ -9,20 +9,26 @@ from pathlib import Path
 
 from ..errors import CtrtError
 from ..output.writers import atomic_write
-from .spec import RESULT_COLUMNS, cell
+from .spec import DIGEST_COLUMN, RESULT_COLUMNS, cell
 
 
 class Table:
     """The sweep CSV: read what is done, append each finished point as one write(2) of one
     line, synced to disk. Values never contain a newline, so one line is one row and a
-    line torn by a crash damages only itself (it is ignored and the point recomputed)."""
+    line torn by a crash damages only itself (it is ignored and the point recomputed).
 
-    def __init__(self, path: Path, columns: list[str]):
+    The columns are the grid keys, :data:`RESULT_COLUMNS` and the input digest. A file
+    with the same columns but no digest (written by an earlier ctrt-sim) is read as
+    ``undigested``: its rows are counted, never reused.
+    """
+
+    def __init__(self, path: Path, keys):
         self.path = path
-        self.columns = columns
-        self.n_keys = len(columns) - len(RESULT_COLUMNS)
+        self.n_keys = len(keys)
+        self.columns = list(keys) + RESULT_COLUMNS + [DIGEST_COLUMN]
         self.rows: dict[tuple, dict] = {}
         self.damaged = 0
+        self.undigested = 0  # rows of an earlier version's file (no digest column)
         self.fd = None
 
     @staticmethod
@@ -32,19 +38,33 @@ class Table:
         return buf.getvalue().encode("utf-8")
 
     def read(self) -> None:
+        """Read the rows on disk (none if there is no file).
+
+        Raises
+        ------
+        CtrtError
+            The file has the columns of another sweep.
+        """
+        self.rows, self.damaged, self.undigested = {}, 0, 0
         if not self.path.exists() or self.path.stat().st_size == 0:
             return
         lines = self.path.read_bytes().decode("utf-8", errors="replace").split("\n")
         header = _parse_line(lines[0])
-        if header != self.columns:
+        columns = self.columns
+        if header == self.columns[:-1]:  # no digest: an earlier version wrote it
+            columns = header
+        elif header != self.columns:
             raise CtrtError(
                 f"{self.path}: was written by a different sweep (columns "
                 f"{', '.join(header or [])[:200]}); use another --out or remove the file"
             )
         for ln in lines[1:]:
             fields = _parse_line(ln)
-            if fields is None or len(fields) != len(self.columns) or not fields[self.n_keys]:
+            if fields is None or len(fields) != len(columns) or not fields[self.n_keys]:
                 self.damaged += int(bool(ln.strip()))
+                continue
+            if columns is not self.columns:
+                self.undigested += 1
                 continue
             row = dict(zip(self.columns, fields, strict=True))
             self.rows[tuple(fields[: self.n_keys])] = row  # the last row of a key wins
@@ -63,9 +83,11 @@ class Table:
         elif torn:  # end the torn line; it is ignored as damaged
             self._write(b"\n")
 
-    def append(self, key: tuple, result: dict) -> dict:
+    def append(self, key: tuple, result: dict, digest: str) -> dict:
+        """Append one finished point as one whole line (its input digest last)."""
         row = dict(zip(self.columns[: self.n_keys], key, strict=True))
         row.update({c: cell(result.get(c)) for c in RESULT_COLUMNS})
+        row[DIGEST_COLUMN] = digest
         self._write(self.line([row[c] for c in self.columns]))
         self.rows[key] = row
         return row
@@ -82,13 +104,19 @@ class Table:
             self.fd = None
 
     def rewrite(self, order: list[tuple]) -> None:
-        """Atomically rewrite in grid order, one row per key (rows of other grids kept last)."""
-        inorder = set(order)
-        keys = [k for k in order if k in self.rows] + [k for k in self.rows if k not in inorder]
+        """Atomically rewrite the rows of ``order`` in that order, one row per key; rows of
+        other keys are left out (the caller has set them aside)."""
+        data = self.line(self.columns) + b"".join(
+            self.line([self.rows[k][c] for c in self.columns]) for k in order if k in self.rows
+        )
+        atomic_write(self.path, lambda p: p.write_bytes(data))
+
+    def write_rows(self, path: Path, keys) -> Path:
+        """Atomically write the rows of ``keys`` (this table's columns) to ``path``."""
         data = self.line(self.columns) + b"".join(
             self.line([self.rows[k][c] for c in self.columns]) for k in keys
         )
-        atomic_write(self.path, lambda p: p.write_bytes(data))
+        return atomic_write(path, lambda p: p.write_bytes(data))
 
 
 def _parse_line(ln: str):

@@ -1,13 +1,11 @@
 """Parameter sweeps and the "will the trick work?" map: the sweep file format and its
 one-line errors, real runs on a process pool and on a Dask LocalCluster, resuming after
-an interruption, failing and crashing points, and the map's accuracy."""
+a crash (reuse and interrupts: test_sweep_reuse.py), failing and crashing points, and the
+map's accuracy."""
 
 import csv
 import os
-import signal
-import subprocess
 import sys
-import time
 
 import pytest
 from conftest import ROOT, SCENARIOS
@@ -212,7 +210,7 @@ def test_sweep_runs_on_a_process_pool_and_records_invalid_points(tmp_path, capsy
     out = tmp_path / "out"
     assert cli_main(["sweep", str(p), "--out", str(out), "--workers", "2"]) == 0
     so = capsys.readouterr()
-    assert "12 points (12 computed locally, 0 already" in so.out
+    assert "12 points: 0 reused, 12 computed locally (12 new): 3 invalid, 9 ok" in so.out
     assert so.err == ""  # no progress bar when stderr is not a terminal
     rows = read_csv(out / "sweep.csv")
     assert len(rows) == 12
@@ -245,7 +243,7 @@ def test_resume_computes_only_the_missing_points(tmp_path):
     sw = load_sweep(write(tmp_path, GRID))
     out = tmp_path / "out"
     first = run_sweep(sw, out, workers=2, plots=False)
-    assert len(first.computed) == 6 and not first.skipped
+    assert len(first.computed) == 6 and not first.reused
     path = out / "sweep.csv"
     lines = path.read_text().splitlines(keepends=True)
     gone = [lines[2], lines[5]]
@@ -254,7 +252,7 @@ def test_resume_computes_only_the_missing_points(tmp_path):
     path.write_text("".join(kept) + gone[0][: len(gone[0]) // 2])
     again = run_sweep(sw, out, workers=2, plots=False)
     want = {tuple(next(csv.reader([g]))[:2]) for g in gone}
-    assert set(again.computed) == want and len(again.skipped) == 4
+    assert set(again.computed) == want and len(again.reused) == 4 and again.damaged == 1
     now = path.read_text().splitlines(keepends=True)
     assert len(now) == 7 and now[0] == lines[0]
     rows = read_csv(path)
@@ -262,7 +260,7 @@ def test_resume_computes_only_the_missing_points(tmp_path):
     for ln in kept[1:]:  # the points done before are untouched, byte for byte
         assert ln in now
     third = run_sweep(sw, out, workers=1, plots=False)
-    assert third.computed == [] and len(third.skipped) == 6
+    assert third.computed == [] and len(third.reused) == 6
 
 
 def test_resume_refuses_a_csv_of_another_sweep(tmp_path):
@@ -293,38 +291,6 @@ def test_failing_and_crashing_points_are_recorded_and_the_sweep_goes_on(tmp_path
     assert set(st.values()) == {"ok"} and len(st) == 4
     assert "RuntimeError: boom" in res.rows[("0.5", "0.6")]["error"]
     assert "died" in res.rows[("0.4", "0.8")]["error"]
-
-
-@pytest.mark.slow
-def test_interrupted_cli_sweep_resumes(tmp_path):
-    p = write(tmp_path, GRID.replace("num = 3", "num = 5"))  # 10 points
-    out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "ctrt_sim.cli", "sweep", str(p), "--out", str(out)]
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen(
-        cmd + ["--workers", "1"],
-        env=env,
-        cwd=tmp_path,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    csv_path = out / "sweep.csv"
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 60:
-        if csv_path.exists() and len(csv_path.read_text().splitlines()) >= 3:
-            break
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and "interrupted" in err
-    done = len(read_csv(csv_path))
-    assert 2 <= done < 10
-    r = subprocess.run(cmd, env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
-    assert f"({10 - done} computed locally, {done} already in sweep.csv)" in r.stdout
-    rows = read_csv(csv_path)
-    assert len(rows) == 10 and all(x["status"] == "ok" for x in rows)
 
 
 def test_progress_bar_only_when_asked():
@@ -400,7 +366,7 @@ def test_dask_local_cluster_gives_the_same_rows(tmp_path, monkeypatch):
         lines = path.read_text().splitlines(keepends=True)
         path.write_text("".join(lines[:-2]))
         again = run_sweep(sw, tmp_path / "dask", executor="dask", address=cluster.scheduler_address)
-        assert len(again.computed) == 2 and len(again.skipped) == 4
+        assert len(again.computed) == 2 and len(again.reused) == 4
     skip = {"run_time_s"}
     for k, r in local.rows.items():
         d = again.rows[k]
