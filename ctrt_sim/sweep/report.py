@@ -26,8 +26,8 @@ def grid_line(res, where: str) -> str:
     Returns
     -------
     str
-        E.g. ``"q: 12 points: 8 reused, 4 computed locally (4 input changed); 2 old rows
-        moved to sweep.stale.csv (2 no longer in the grid): 12 ok"``.
+        E.g. ``"q: 12 points: 8 reused, 4 computed locally (4 input changed); 6 old rows
+        moved to sweep.stale.csv (4 input changed, 2 no longer in the grid): 12 ok"``.
     """
     why = _count(res.why.get(k, NEW) for k in res.computed)
     because = ", ".join(f"{n} {w}" if w != UNDIGESTED else w for w, n in sorted(why.items()))
@@ -68,7 +68,7 @@ def interrupted_line(res) -> str:
     str
     """
     if res is None or res.stage == "prepare":
-        return "interrupted before any point was computed; nothing of this run was kept"
+        return "interrupted before any point was computed; run the same command again"
     csv = res.out / SWEEP_CSV
     if not res.sweep.keys:
         return "interrupted while computing the map; no map was written; run the same command again"
