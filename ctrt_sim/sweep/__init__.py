@@ -1,15 +1,17 @@
 """Parameter sweeps over a base scene and the "will the trick work?" map.
 
 :mod:`spec` (the sweep file), :mod:`run` (points and the grid), :mod:`executors`
-(local processes or Dask), :mod:`table` (the resumable CSV), :mod:`plot`,
+(local processes or Dask), :mod:`table` (the resumable CSV), :mod:`reuse` (which rows
+are reused: the input digest), :mod:`report` (the command's words), :mod:`plot`,
 :mod:`map` and :mod:`map_plot`.
 """
 
-from .run import SweepRun, run_point, run_sweep
+from .run import SweepInterrupted, SweepRun, run_point, run_sweep
 from .spec import Sweep, load_sweep, point_scene, range_values
 
 __all__ = [
     "Sweep",
+    "SweepInterrupted",
     "SweepRun",
     "load_sweep",
     "point_scene",
