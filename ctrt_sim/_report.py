@@ -103,6 +103,7 @@ def folder_lines(rf) -> list[str]:
             f"note: the earlier {rf.folder / 'summary.json'} {rf.earlier.why_not}: replaced; "
             "no other file was removed"
         )
+    lines += [f"animation: {n}" for n in rf.notes]
     return lines + [f"wrote {p}" for p in rf.written]
 
 

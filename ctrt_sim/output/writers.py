@@ -170,12 +170,16 @@ class RunFiles:
         What the folder's earlier ``summary.json`` said.
     interrupted : bool
         Whether an interrupt stopped the writing.
+    notes : list of str
+        What the animation could not draw as the scene gives it (see
+        :func:`ctrt_sim.output.render.render_animation`).
     """
 
     folder: Path
     written: list[Path] = field(default_factory=list)
     not_written: list[str] = field(default_factory=list)
     removed: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
     earlier: Earlier = field(default_factory=Earlier)
     interrupted: bool = False
 
@@ -223,14 +227,18 @@ def earlier_run(out) -> Earlier:
     return Earlier([n for n in files if n != SUMMARY], scene)
 
 
-def _plan(res, plot: bool) -> list[tuple[str, object]]:
-    """The files a run writes besides ``summary.json``, in order: ``(name, write(tmp))``."""
+def _plan(res, plot: bool, notes: list) -> list[tuple[str, object]]:
+    """The files a run writes besides ``summary.json``, in order: ``(name, write(tmp))``;
+    the animation's notes are appended to ``notes``."""
     sc = res.scene
     plan = [(sc.output.csv if sc.output else "timeseries.csv", res.to_csv)]
     if sc.output and sc.output.animation and not res.error:
         from .render import render_animation  # only scenes that ask for it pay for matplotlib
 
-        plan.append((sc.output.animation, lambda p: render_animation(res, p, fps=sc.output.fps)))
+        def movie(p):
+            notes.extend(render_animation(res, p, fps=sc.output.fps) or ())
+
+        plan.append((sc.output.animation, movie))
     if plot:
         from .timeline import build_timeline, timeline_data
 
@@ -288,7 +296,7 @@ def write_run_files(res, out, plot: bool = False) -> RunFiles:
     """
     out = Path(out)
     rf = RunFiles(out, earlier=earlier_run(out))
-    plan, stopped = _plan(res, plot), None
+    plan, stopped = _plan(res, plot, rf.notes), None
     try:
         for name, write in plan:
             stopped = name
