@@ -4,10 +4,11 @@ Lengths in coin radii R_c, tensions in T0 = 4 G h0 (paper conventions). The
 package is layered, each layer importing only from those before it:
 ``errors`` and ``_checks``; ``model`` (materials, capstan, equilibrium);
 ``sim`` (push, scenes, events, the stepper); ``output`` (writers, animation,
-plots); the wings ``figures``, ``sweep`` and ``bench``; and ``cli``.
+plots); the wings ``figures``, ``sweep``, ``design`` and ``bench``; and ``cli``.
 """
 
 from ._version import __version__
+from .design import design, load_design
 from .errors import (
     BeyondLimitError,
     CannotHoldError,
@@ -54,11 +55,13 @@ __all__ = [
     "SolverError",
     "T_max",
     "__version__",
+    "design",
     "equilibrium",
     "equilibrium_at_hole",
     "equilibrium_batch",
     "fold_family",
     "get_material",
+    "load_design",
     "load_scene",
     "release_state",
     "release_tension",

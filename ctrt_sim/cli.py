@@ -1,5 +1,5 @@
 """Command line: ``ctrt-sim run | validate | solve | materials | scenes | figures | bench |
-sweep``.
+sweep | design``.
 
 This module owns argparse and every command's ``main``; it is the only one that
 prints (progress bars go through :mod:`ctrt_sim._progress`, which it turns on
@@ -208,6 +208,31 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _cmd_design(args) -> int:
+    """A bad design file raises :class:`SceneError` before anything is written."""
+    from .design import design, load_design
+
+    path = _resolve(args.design)
+    d = load_design(path)
+    out = Path(args.out) if args.out else Path("outputs") / path.stem
+    res = design(d, workers=args.workers, executor=args.executor, address=args.address)
+    for w in res.warnings:
+        print(f"ctrt-sim: warning: {w}", file=sys.stderr)
+    written = res.write(out)
+    where = "on Dask" if args.executor == "dask" else f"on {res.workers} worker(s)"
+    print(
+        f"{d.name} ({d.material.spec()}): {len(d.r_c)} stretches x {d.samples} samples "
+        f"(the same for every stretch, seed {d.seed}) in {res.wall_s:.2f} s {where}"
+    )
+    for note in res.notes:
+        print(f"  note: {note}")
+    print(res.reason)
+    print(res.sentence[0].upper() + res.sentence[1:])
+    for p in written:
+        print(f"wrote {p}")
+    return 0
+
+
 def _add_solve(sub):
     s = sub.add_parser("solve", help="one equilibrium state (r_c, T_ext); T_max and the release")
     s.add_argument("r_c", type=float, help="material radius on the coin edge (0 < r_c < 1)")
@@ -278,6 +303,15 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
     w.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     w.set_defaults(func=_cmd_sweep)
+    g = sub.add_parser("design", help="which stretch makes the trick work, with uncertain inputs")
+    g.add_argument("design", help="design file (TOML), or the name of a shipped design")
+    g.add_argument("--out", default=None, help="output folder (default outputs/STEM)")
+    g.add_argument("--executor", choices=["local", "dask"], default="local")
+    g.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
+    g.add_argument(
+        "--workers", type=int, default=None, help="local processes (default 1: this process)"
+    )
+    g.set_defaults(func=_cmd_design)
     return p
 
 

@@ -27,6 +27,7 @@ RANK = {
     "output": 3,
     "figures": 4,
     "sweep": 4,
+    "design": 4,
     "bench": 5,
     "cli": 6,
 }

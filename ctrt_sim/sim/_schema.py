@@ -48,6 +48,8 @@ SCHEMA: dict[str, dict[str, tuple]] = {
 }
 REQUIRED_TABLES = ("sheet", "friction", "push")
 SWEEP_TABLES = ("sweep", "grid", "map")
+DESIGN_TABLES = ("design",)  # a design file (ctrt_sim.design) is known by its [design] table
+COMMANDS = {"scene": "ctrt-sim run", "sweep": "ctrt-sim sweep", "design": "ctrt-sim design"}
 MODEL_TABLE = "material"  # its other keys are the chosen model's parameters
 STEP_KEYS = ("ramp_to", "duration", "hold")
 
@@ -215,7 +217,9 @@ def check_tables(raw: dict, probs: Problems) -> dict[str, dict]:
 
 
 def kind_of(raw: dict) -> str | None:
-    """``"scene"`` or ``"sweep"`` by the tables a file has (None if neither)."""
+    """``"design"``, ``"sweep"`` or ``"scene"`` by the tables a file has (None if none)."""
+    if any(t in raw for t in DESIGN_TABLES):
+        return "design"
     if any(t in raw for t in SWEEP_TABLES):
         return "sweep"
     if any(t in raw for t in REQUIRED_TABLES):
@@ -227,8 +231,9 @@ def check_kind(raw: dict, path, want: str) -> None:
     """A one-line :class:`SceneError` when a file of the other kind is given."""
     got = kind_of(raw)
     if got is not None and got != want and isinstance(raw, dict):
-        tables = ", ".join(f"[{t}]" for t in raw if t in SWEEP_TABLES + REQUIRED_TABLES)
-        cmd = "ctrt-sim sweep" if got == "sweep" else "ctrt-sim run"
+        known = DESIGN_TABLES if got == "design" else SWEEP_TABLES + REQUIRED_TABLES
+        tables = ", ".join(f"[{t}]" for t in raw if t in known)
+        cmd = COMMANDS[got]
         raise SceneError(
             f"{path}: is a {got} file (it has {tables}), not a {want} file: use `{cmd} {path}`",
             source=str(path),
