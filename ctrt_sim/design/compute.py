@@ -47,8 +47,9 @@ def _quantiles(x):
     return {k: float(v) for (k, _), v in zip(QUANTILES, q, strict=True)}
 
 
-def _shares(smp, real, TR):
-    """Each input's share of the variance of ``log pull`` over the samples ``real``."""
+def _shares(smp, real, TR, values):
+    """Each input's share of the variance of ``log pull`` over the samples ``real`` (a fixed
+    input's term is constant: its share is 0, not rounding noise)."""
     pos = TR > 0
     if pos.sum() < 2:
         return None
@@ -58,7 +59,7 @@ def _shares(smp, real, TR):
         "sheet.thickness_mm": np.log(smp["sheet.thickness_mm"][real][pos]),
         "friction.static": np.log(TR[pos]),
     }
-    var = {k: float(np.var(v)) for k, v in terms.items()}
+    var = {k: 0.0 if values[k].fixed else float(np.var(v)) for k, v in terms.items()}
     total = sum(var.values())
     if not total > 0:
         return None
@@ -111,7 +112,7 @@ def evaluate(st, smp: dict, d) -> dict:
         "pull_N": _quantiles(pull),
         "T_release_N_per_m": _quantiles(T * T0),
         "ejects": ejects,
-        "variance_share": _shares(smp, real, T * R) if real.any() else None,
+        "variance_share": _shares(smp, real, T * R, d.values) if real.any() else None,
         "p_not_realizable": (n_hold - int(real.sum())) / n_hold if n_hold else 0.0,
         "interp_rel_error": st.err,
         "note": _note(st, n_hold, real),
