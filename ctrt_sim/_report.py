@@ -88,9 +88,9 @@ def scenes_lines() -> list[str]:
         kind = kind_of(read_toml(p)) or "?"
         rows.append((p.stem, kind, first_sentence(p)))
     width = max(len(n) for n, _, _ in rows)
-    lines = [f"{n:<{width}}  {k:5s}  {what}" for n, k, what in rows]
+    lines = [f"{n:<{width}}  {k:6s}  {what}" for n, k, what in rows]
     lines.append(
-        "Run one by name from anywhere: ctrt-sim run NAME (a scene) or ctrt-sim sweep NAME "
-        "(a sweep)."
+        "Run one by name from anywhere: ctrt-sim run NAME (a scene), ctrt-sim sweep NAME "
+        "(a sweep) or ctrt-sim design NAME (a design)."
     )
     return lines

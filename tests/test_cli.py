@@ -243,7 +243,9 @@ def test_scenes_lists_every_shipped_file_with_its_kind(capsys):
     lines = so.splitlines()
     for p in SCENARIOS.glob("*.toml"):
         line = next(x for x in lines if x.split()[0] == p.stem)
-        kind = "sweep" if "sweep" in p.stem else "scene"
+        kind = (
+            "design" if p.stem.startswith("design_") else "sweep" if "sweep" in p.stem else "scene"
+        )
         assert line.split()[1] == kind and len(line.split()) > 3
 
 

@@ -62,13 +62,23 @@ def test_defaults():
 @pytest.mark.parametrize(
     "over, key, words",
     [
-        ({"friction": {"static": {"triangle": [0.5, 1.0]}}}, "friction.static", "unknown distribution"),
+        (
+            {"friction": {"static": {"triangle": [0.5, 1.0]}}},
+            "friction.static",
+            "unknown distribution",
+        ),
         ({"friction": {"static": {"uniform": [1.0, 0.5]}}}, "friction.static", "lo < hi"),
         ({"friction": {"static": {"uniform": [0.5, 0.5]}}}, "friction.static", "lo < hi"),
-        ({"sheet": {"shear_modulus_MPa": {"normal": [0.4, 0.0]}, "thickness_mm": 0.2}},
-         "sheet.shear_modulus_MPa", "sd > 0"),
-        ({"sheet": {"shear_modulus_MPa": {"normal": [0.4, -1]}, "thickness_mm": 0.2}},
-         "sheet.shear_modulus_MPa", "sd > 0"),
+        (
+            {"sheet": {"shear_modulus_MPa": {"normal": [0.4, 0.0]}, "thickness_mm": 0.2}},
+            "sheet.shear_modulus_MPa",
+            "sd > 0",
+        ),
+        (
+            {"sheet": {"shear_modulus_MPa": {"normal": [0.4, -1]}, "thickness_mm": 0.2}},
+            "sheet.shear_modulus_MPa",
+            "sd > 0",
+        ),
         ({"coin": None}, "[coin]", "missing table"),
         ({"coin": {}}, "coin.diameter_mm", "missing"),
         ({"coin": {"diameter_mm": 24.0, "thicknes_mm": 1.7}}, "coin.thicknes_mm", "unknown key"),
@@ -77,12 +87,35 @@ def test_defaults():
         ({"friction": {"static": {"uniform": [-0.1, 0.5]}}}, "friction.static", ">= 0"),
         ({"friction": {"static": {"normal": [0.8]}}}, "friction.static", "two finite numbers"),
         ({"friction": {"static": "high"}}, "friction.static", "a value is a number"),
-        ({"sheet": {"model": "neo-hookean", "J_m": 30, "shear_modulus_MPa": 0.4,
-                    "thickness_mm": 0.2}}, "sheet.J_m", "not a parameter"),
-        ({"sheet": {"model": "gent", "J_m": {"uniform": [20, 40]}, "shear_modulus_MPa": 0.4,
-                    "thickness_mm": 0.2}}, "sheet.J_m", "only coin.diameter_mm"),
-        ({"sheet": {"model": "rubbery", "shear_modulus_MPa": 0.4, "thickness_mm": 0.2}},
-         "sheet.model", "must be one of"),
+        (
+            {
+                "sheet": {
+                    "model": "neo-hookean",
+                    "J_m": 30,
+                    "shear_modulus_MPa": 0.4,
+                    "thickness_mm": 0.2,
+                }
+            },
+            "sheet.J_m",
+            "not a parameter",
+        ),
+        (
+            {
+                "sheet": {
+                    "model": "gent",
+                    "J_m": {"uniform": [20, 40]},
+                    "shear_modulus_MPa": 0.4,
+                    "thickness_mm": 0.2,
+                }
+            },
+            "sheet.J_m",
+            "only coin.diameter_mm",
+        ),
+        (
+            {"sheet": {"model": "rubbery", "shear_modulus_MPa": 0.4, "thickness_mm": 0.2}},
+            "sheet.model",
+            "must be one of",
+        ),
         ({"goal": {"max_pull_N": 2.0, "min_pull_N": 3.0}}, "goal.min_pull_N", "< goal.max_pull_N"),
         ({"goal": {"max_pull_N": 2.0, "confidence": 1.0}}, "goal.confidence", "(0, 1)"),
         ({"search": {"r_c": [0.4, 1.2]}}, "search.r_c", "(0, 1)"),
@@ -104,7 +137,7 @@ def _write(tmp_path, d):
         lines.append(f"[{t}]")
         for k, v in body.items():
             if isinstance(v, dict):
-                (kind, pair), = v.items()
+                ((kind, pair),) = v.items()
                 lines.append(f"{k} = {{ {kind} = {json.dumps(pair)} }}")
             else:
                 lines.append(f"{k} = {json.dumps(v)}")

@@ -75,7 +75,9 @@ def test_p_hold_for_a_uniform_mu_s_is_its_exact_value():
 
 
 def test_a_fixed_mu_s_gives_release_tension_times_the_scales():
-    d = design_from_dict(small(friction={"static": 0.8}, search={"r_c": [0.3, 0.5], "samples": 100}))
+    d = design_from_dict(
+        small(friction={"static": 0.8}, search={"r_c": [0.3, 0.5], "samples": 100})
+    )
     res = cs.design(d)
     for row in res.stretches:
         st = cs.release_state(row["r_c"], 0.8, material="neo-hookean")
@@ -120,9 +122,10 @@ def test_dask_local_cluster_gives_the_same_numbers(monkeypatch):
     monkeypatch.setattr(compute, "BLOCK", 2)
     d = _uncertain()
     local = cs.design(d)
-    with distributed.LocalCluster(
-        n_workers=1, processes=False, dashboard_address=None
-    ) as cluster, distributed.Client(cluster) as client:
+    with (
+        distributed.LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster,
+        distributed.Client(cluster) as client,
+    ):
         res = cs.design(d, executor="dask", client=client)
     assert res.stretches == local.stretches
 

@@ -11,7 +11,11 @@ from ctrt_sim import load_scene, scene_from_dict, simulate
 from ctrt_sim.output.writers import summary_json
 from ctrt_sim.sim.kinds import EVENT_KINDS, PHASES
 
-SHIPPED = sorted(p for p in SCENARIOS.glob("*.toml") if "sweep" not in p.stem)
+SHIPPED = sorted(
+    p
+    for p in SCENARIOS.glob("*.toml")
+    if "sweep" not in p.stem and not p.stem.startswith("design_")
+)
 
 
 @pytest.fixture(scope="module")

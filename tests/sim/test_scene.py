@@ -23,7 +23,9 @@ def test_shipped_scenes_exist_and_cover_the_set():
 
 
 @pytest.mark.parametrize(
-    "path", [p for p in SHIPPED if "sweep" not in p.stem], ids=lambda p: p.stem
+    "path",
+    [p for p in SHIPPED if "sweep" not in p.stem and not p.stem.startswith("design_")],
+    ids=lambda p: p.stem,
 )
 def test_shipped_scene_loads_and_says_what_it_shows(path):
     sc = load_scene(path)
