@@ -118,6 +118,7 @@ def run_goals(quick: bool, repeats: int, log=None) -> list[dict]:
         ("100 x output steps", lambda: goals.goal_steps(heavy, quick)),
         ("run with GIF", lambda: goals.goal_animation(heavy, quick)),
         ("the map", lambda: goals.goal_map(quick)),
+        ("a design", lambda: goals.goal_design(quick)),
     ):
         log(f"  goal: {what}")
         rows += fn()

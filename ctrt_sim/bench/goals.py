@@ -42,6 +42,7 @@ LOOSE_TARGET = 0.5  # rtol 1e-3 costs at most this fraction of rtol 1e-8
 SOLVE_TARGET = 2.5  # `ctrt-sim solve` costs at most this many bare numpy imports
 STEPS_TARGET = 8.0  # 100 x the output steps cost at most this many times the time
 MAP_TARGET_S = 15.0  # the 300 x 300 x 4 map, seconds
+DESIGN_TARGET_S = 10.0  # the shipped 2-euro design, 61 stretches x 20,000 samples, one core
 GIF_TARGET = 4.0  # a run with its GIF costs at most this many times the run without
 MATCH_RTOLS = (1e-8, 1e-9, 1e-10, 1e-11)  # the paper's method, tightened to match accuracy
 
@@ -378,3 +379,22 @@ def goal_map(quick: bool) -> list[dict]:
             )
         )
     return rows
+
+
+def goal_design(quick: bool) -> list[dict]:
+    """The shipped 2-euro design (61 stretches x 20,000 samples) in this process (one core);
+    the full study repeats it three times."""
+    from .._resources import scenario_path
+    from ..design import design, load_design
+
+    d = load_design(scenario_path("design_2euro_balloon"))
+    vals = [design(d).wall_s for _ in range(1 if quick else 3)]
+    return [
+        _row(
+            "7 design",
+            f"{len(d.r_c)} stretches x {d.samples} samples ({d.material.spec()}), one core",
+            vals,
+            "s",
+            DESIGN_TARGET_S,
+        )
+    ]

@@ -42,7 +42,15 @@ def test_quick_bench_writes_tables_and_plots(installed_copy):
     _check_goals(tmp_path)
 
 
-GOALS = ("1 solve", "2 equilibrium", "3 warm start", "4 output steps", "5 animation", "6 map")
+GOALS = (
+    "1 solve",
+    "2 equilibrium",
+    "3 warm start",
+    "4 output steps",
+    "5 animation",
+    "6 map",
+    "7 design",
+)
 
 
 def _check_goals(folder):
