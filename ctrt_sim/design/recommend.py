@@ -15,7 +15,19 @@ import math
 
 
 def margin(row: dict, d) -> float:
-    """``log`` of the factor between the pull band and the nearer limit (-inf: no pull)."""
+    """``log`` of the factor between the pull band and the nearer limit (-inf: no pull).
+
+    Parameters
+    ----------
+    row : dict
+        A stretch's entry.
+    d : Design
+        The design (its goal).
+
+    Returns
+    -------
+    float
+    """
     q = row["pull_N"]
     if not q or q["p95"] <= 0:
         return -math.inf
@@ -43,12 +55,38 @@ def pct(p: float | None) -> str:
 
 
 def best(rows: list[dict], d) -> int:
-    """Index of the stretch with the highest ``p_ok``, ties to the larger margin."""
+    """Index of the stretch with the highest ``p_ok``, ties to the larger margin.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The stretches' entries.
+    d : Design
+        The design (its goal).
+
+    Returns
+    -------
+    int
+    """
     return max(range(len(rows)), key=lambda i: (rows[i]["p_ok"], margin(rows[i], d), -i))
 
 
 def window(rows: list[dict], i: int, confidence: float) -> list[float]:
-    """``[r_c lo, r_c hi]`` of the neighbouring stretches around ``i`` that reach it."""
+    """``[r_c lo, r_c hi]`` of the neighbouring stretches around ``i`` that reach it.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The stretches' entries, by ``r_c``.
+    i : int
+        The recommended one.
+    confidence : float
+        The ``p_ok`` to reach.
+
+    Returns
+    -------
+    list of float
+    """
     lo = hi = i
     while lo > 0 and rows[lo - 1]["p_ok"] >= confidence:
         lo -= 1
@@ -58,7 +96,19 @@ def window(rows: list[dict], i: int, confidence: float) -> list[float]:
 
 
 def sentence(row: dict, d) -> str:
-    """What a performer reads: the circle to draw and how sure it is to hold and release."""
+    """What a performer reads: the circle to draw and how sure it is to hold and release.
+
+    Parameters
+    ----------
+    row : dict
+        A stretch's entry.
+    d : Design
+        The design (its goal).
+
+    Returns
+    -------
+    str
+    """
     words = (
         f"draw a circle of {row['circle_diameter_mm']:.1f} mm on the relaxed sheet, "
         f"stretch it over the coin's edge: holds with {pct(row['p_hold'])}, "
