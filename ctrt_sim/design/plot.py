@@ -26,13 +26,13 @@ def _col(rows, key, sub=None):
     return np.array(out, dtype=float)
 
 
-def _shade(ax, res):
+def _shade(ax, res, label="recommended window"):
     rec = res.recommended
     if rec is None:
         return
     lo, hi = rec["window"]
     step = np.diff([r["r_c"] for r in res.stretches]).min() / 2 if len(res.stretches) > 1 else 0.01
-    ax.axvspan(lo - step, hi + step, **WINDOW, label="recommended window")
+    ax.axvspan(lo - step, hi + step, **WINDOW, label=label)
     ax.axvline(rec["r_c"], color="#2ca02c", lw=1.4, ls="-")
 
 
@@ -90,7 +90,7 @@ def _pulls(ax, res, rc):
 
 def _shares(ax, res, rc):
     rows = res.stretches
-    _shade(ax, res)
+    _shade(ax, res, label=None)
     keys = [k for k in SHARE_LABELS if np.nanmax(_col(rows, "variance_share", k), initial=0) > 1e-6]
     if not keys:
         ax.text(
@@ -133,8 +133,8 @@ def build_design_figure(res):
     _shares(axs[2, 0], res, rc)
     d = res.design
     axs[0, 0].set_title(
-        f"{d.name}\n{d.material.spec()}, {len(d.r_c)} stretches x {d.samples} samples "
-        f"(the same for every stretch, seed {d.seed})",
+        f"{d.name}\n{d.material.spec()}; {len(d.r_c)} stretches x {d.samples} samples, "
+        f"seed {d.seed}",
         fontsize=11,
     )
     for ax in axs.flat:
