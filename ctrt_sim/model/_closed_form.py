@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..errors import (
     CannotHoldError,
     InputError,
@@ -15,7 +17,7 @@ from ..errors import (
     SolverError,
 )
 from . import hookean as hk
-from ._roots import brent
+from ._roots import EPS, brent, illinois
 from .state import make_state
 
 NOT_REALIZABLE = (
@@ -116,39 +118,74 @@ class ClosedForm:
         A3, B3 = hk.region3_coeffs(e.r_h, e.R_h)
         return A3 * e.r_m + B3 / e.r_m
 
-    # -- arrays (element by element: the closed form is cheap) ---------------------------
-    def batch_equilibrium(self, mat, rc, T, r_m, rtol):
-        import numpy as np
+    # -- arrays (the same closed form and roots, on whole arrays) -------------------------
+    def _rest_holes(self, mat, rc, r_m, rtol):
+        """Rest hole radii of the distinct ``r_c`` (one vectorised root per value)."""
+        uniq, inv = np.unique(rc, return_inverse=True)
+        lo, hi = uniq * (1 + 1e-15), np.ones(uniq.size)
+        rh0 = _root_vec(lambda x, i: hk.hole_radius_vec(uniq[i], x) - x, lo, hi, 1e-15)
+        if np.any(r_m <= rh0):  # as the scalar path: the rim must lie beyond the hole
+            self.check_rim(mat, float(uniq[np.argmax(r_m <= rh0)]), r_m, rtol)
+        return rh0[inv.ravel()]
 
+    def batch_equilibrium(self, mat, rc, T, r_m, rtol):
         keys = ("r_h", "R_h", "T_top", "T_bottom", "mu_c")
         out = {k: np.full(rc.shape, np.nan) for k in keys}
-        out["valid"] = np.zeros(rc.shape, bool)
-        out["T_max"] = np.array([hk.T_max(x, r_m) for x in rc])
-        for i, (x, t) in enumerate(zip(rc, T, strict=True)):
-            try:
-                e = self.at_tension(mat, float(x), float(t), r_m, rtol)
-            except NoEquilibriumError:
-                continue
-            for k in keys:
-                out[k][i] = getattr(e, k) if e.valid else np.nan
-            out["valid"][i] = e.valid
-        out["r_c"], out["T_ext"] = rc, T
+        out["T_max"] = tmax = hk.T_max(rc, r_m)
+        rh0 = self._rest_holes(mat, rc, r_m, rtol) if rc.size else rc.copy()
+        live = T < tmax  # T_ext >= T_max: no fold (the scalar path raises)
+        r_h = np.where(T == 0.0, rh0, np.nan)
+        run = np.flatnonzero(live & (T > 0.0))
+        if run.size:
+            c, t = rc[run], T[run]
+            r_h[run] = _root_vec(
+                lambda x, i: hk.T_ext_vec(c[i], x, r_m) - t[i], c * (1 + 1e-15), rh0[run], 1e-16
+            )
+        with np.errstate(invalid="ignore", divide="ignore"):
+            T_bot = hk.T_bottom_vec(rc, r_h)
+            valid = live & (hk.min_fold_slope_vec(rc, r_h) > 0.0) & (T_bot > 0.0)
+            vals = dict(
+                r_h=r_h,
+                R_h=hk.hole_radius_vec(rc, r_h),
+                T_top=hk.T_top(rc),
+                T_bottom=T_bot,
+                mu_c=hk.mu_c_vec(rc, r_h),
+            )
+        for k in keys:
+            out[k] = np.where(valid, vals[k], np.nan)
+        out.update(valid=valid, r_c=rc, T_ext=T)
         return out
 
     def batch_release(self, mat, rc, mu, r_m, rtol):
-        import numpy as np
-
-        out = {k: np.full(rc.shape, np.nan) for k in ("T_release", "mu_rest", "r_h", "R_h")}
-        for i, (x, m) in enumerate(zip(rc, mu, strict=True)):
-            out["mu_rest"][i] = self.mu_rest(mat, float(x), r_m, rtol)
-            try:
-                s = self.at_release(mat, float(x), float(m), r_m, rtol)
-            except NoEquilibriumError:
-                continue
-            out["T_release"][i], out["r_h"][i], out["R_h"][i] = s.T_ext, s.r_h, s.R_h
+        out = {k: np.full(rc.shape, np.nan) for k in ("T_release", "r_h", "R_h")}
+        rh0 = self._rest_holes(mat, rc, r_m, rtol) if rc.size else rc.copy()
+        out["mu_rest"] = mu0 = hk.mu_c_vec(rc, rh0)
+        r_h = np.where(mu0 == mu, rh0, np.nan)  # exactly at rest: T_ext = 0
+        run = np.flatnonzero(mu0 < mu)
+        if run.size:  # mu_c ~ -ln(r_h - r_c)/pi near the corner: solve in u = ln(r_h - r_c)
+            c, m = rc[run], mu[run]
+            u_hi = np.log(rh0[run] - c)
+            u_lo = u_hi - 5.0
+            for _ in range(140):  # down to u = -700, as the scalar path
+                low = hk.mu_c_vec(c, c + np.exp(u_lo)) < m
+                if not low.any():
+                    break
+                u_lo[low] -= 5.0
+            if np.any(u_lo < -700):
+                raise SolverError("release_tension: bracket search failed")
+            u = _root_vec(lambda x, i: hk.mu_c_vec(c[i], c[i] + np.exp(x)) - m[i], u_lo, u_hi, 1e-14)
+            r_h[run] = c + np.exp(u)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            T_rel = np.where(mu0 == mu, 0.0, hk.T_ext_vec(rc, r_h, r_m))
+            ok = (hk.min_fold_slope_vec(rc, r_h) > 0.0) & (hk.T_bottom_vec(rc, r_h) > 0.0)
+            ok &= T_rel >= -1e-12 * hk.T_top(rc)
+            ok |= mu0 == mu  # the scalar path returns the rest state as it is
+            out["T_release"] = np.where(ok, T_rel, np.nan)
+            out["r_h"] = np.where(ok, r_h, np.nan)
+            out["R_h"] = np.where(ok, hk.hole_radius_vec(rc, r_h), np.nan)
         # holds: the pocket holds at rest; T_release is nan where, although it holds,
         # the Hookean release state is not realizable (r_c < 1/3 near T_max)
-        out.update(r_c=rc, mu_s=mu, holds=out["mu_rest"] <= mu)
+        out.update(r_c=rc, mu_s=mu, holds=mu0 <= mu)
         return out
 
     def batch_rim_radius(self, mat, rh, Rh, r_m, rtol):
@@ -173,3 +210,21 @@ class ClosedForm:
             k: np.array([getattr(s, k) for s in states])
             for k in ("r_h", "R_h", "mu_c", "T_ext", "valid")
         }
+
+
+def _root_vec(f, lo, hi, xtol):
+    """Roots of ``f(x, idx)`` in the brackets ``[lo, hi]`` (arrays), each to
+    ``xtol + 4 eps |x|`` as the scalar Brent: a vectorised Illinois iteration."""
+    idx = np.arange(lo.size)
+    flo, fhi = f(lo, idx), f(hi, idx)
+    x = np.where(flo == 0.0, lo, np.where(fhi == 0.0, hi, np.nan))
+    todo = np.flatnonzero(np.isnan(x) & (np.sign(flo) != np.sign(fhi)))
+
+    def done(i, xi, fx, a, b):
+        return (fx == 0.0) | (np.abs(b - a) <= xtol + 4.0 * EPS * np.abs(xi))
+
+    if todo.size:
+        x[todo] = illinois(
+            lambda xi, i: f(xi, todo[i]), lo[todo], hi[todo], flo[todo], fhi[todo], done, 200
+        )
+    return x

@@ -222,3 +222,113 @@ def profile(r_c: float, r_h: float, r_m: float, n: int):
         l2 = np.where(r > 0, R / np.where(r > 0, r, 1.0), 1.0 / r_c)
     region = np.repeat([1, 2, 3], n)
     return r, l1, l2, region
+
+
+# ----------------------------------------------------------------------------- arrays
+# The same formulas on numpy arrays, element by element (the batch solvers' closed form).
+
+
+def hole_radius_vec(r_c, r_h):
+    """:func:`hole_radius` on arrays (broadcast).
+
+    Parameters
+    ----------
+    r_c, r_h : ndarray
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    ndarray
+        ``R_h`` in coin radii.
+    """
+    import numpy as np
+
+    A2, B2 = _region2_coeffs_vec(r_c, r_h)
+    return A2 * r_h + B2 / r_h - 1.5 * r_h * np.log(r_h)
+
+
+def _region2_coeffs_vec(r_c, r_h):
+    import numpy as np
+
+    x = np.log(r_h * r_h / (r_c * r_c))
+    B2 = r_c * r_h * r_h * (1.0 - 0.75 * r_c * x) / (3.0 * r_c * r_c + r_h * r_h)
+    A2 = 3.0 * B2 / (r_h * r_h) + 1.5 * np.log(r_h)
+    return A2, B2
+
+
+def T_bottom_vec(r_c, r_h):
+    """:func:`T_bottom` on arrays (T0; <= 0 where the fold is not tensile).
+
+    Parameters
+    ----------
+    r_c, r_h : ndarray
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    ndarray
+    """
+    import numpy as np
+
+    x = np.log(r_h * r_h / (r_c * r_c))
+    return 1.5 * (r_h * r_h - r_c * r_c - r_c * r_h * r_h * x) / (3.0 * r_c * r_c + r_h * r_h)
+
+
+def mu_c_vec(r_c, r_h):
+    """:func:`mu_c` (Eq. 18) on arrays; ``inf`` where nothing holds the fold.
+
+    Parameters
+    ----------
+    r_c, r_h : ndarray
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    ndarray
+    """
+    return capstan.mu_c(T_top(r_c), T_bottom_vec(r_c, r_h))
+
+
+def T_ext_vec(r_c, r_h, r_m=1.2):
+    """:func:`T_ext` (the edge tension of the state with hole ``r_h``, T0) on arrays.
+
+    Parameters
+    ----------
+    r_c, r_h : ndarray
+        Material radii of the coin's edge and of the hole.
+    r_m : float
+        Material radius of the held edge.
+
+    Returns
+    -------
+    ndarray
+    """
+    A3, B3 = region3_coeffs(r_h, hole_radius_vec(r_c, r_h))
+    R_m = A3 * r_m + B3 / r_m
+    return 0.5 * (r_m / R_m) * (3.0 * A3 - B3 / (r_m * r_m) - 3.0)
+
+
+def min_fold_slope_vec(r_c, r_h):
+    """:func:`min_fold_slope` on arrays: the smallest ``-R'`` over region 2 (> 0: realizable).
+
+    Parameters
+    ----------
+    r_c, r_h : ndarray
+        Material radii of the coin's edge and of the hole.
+
+    Returns
+    -------
+    ndarray
+    """
+    import numpy as np
+
+    A2, B2 = _region2_coeffs_vec(r_c, r_h)
+
+    def l1(r):
+        return -A2 + B2 / (r * r) + 1.5 * np.log(r) + 1.5
+
+    m = np.minimum(l1(r_c), l1(r_h))
+    with np.errstate(invalid="ignore"):
+        rs = np.sqrt(np.where(B2 > 0, 4.0 * B2 / 3.0, np.nan))
+        inside = (B2 > 0) & (r_c < rs) & (rs < r_h)
+        return np.where(inside, np.minimum(m, l1(np.where(inside, rs, r_c))), m)
