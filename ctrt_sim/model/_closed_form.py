@@ -173,7 +173,9 @@ class ClosedForm:
                 u_lo[low] -= 5.0
             if np.any(u_lo < -700):
                 raise SolverError("release_tension: bracket search failed")
-            u = _root_vec(lambda x, i: hk.mu_c_vec(c[i], c[i] + np.exp(x)) - m[i], u_lo, u_hi, 1e-14)
+            u = _root_vec(
+                lambda x, i: hk.mu_c_vec(c[i], c[i] + np.exp(x)) - m[i], u_lo, u_hi, 1e-14
+            )
             r_h[run] = c + np.exp(u)
         with np.errstate(invalid="ignore", divide="ignore"):
             T_rel = np.where(mu0 == mu, 0.0, hk.T_ext_vec(rc, r_h, r_m))
