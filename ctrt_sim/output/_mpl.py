@@ -47,6 +47,31 @@ def figure(nrows=1, ncols=1, size=(6.4, 4.8), **kw):
     return fig, axs
 
 
+def freeze_layout(fig, dpi):
+    """Lay ``fig`` out once, at the resolution it will be saved at, and keep that layout:
+    ``savefig`` at ``dpi`` then draws the figure once, with no layout pass of its own (a
+    constrained-layout figure is otherwise laid out in a first, unrendered draw).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, complete.
+    dpi : float
+        The resolution it will be saved at (dots per inch).
+
+    Returns
+    -------
+    matplotlib.backends.backend_agg.RendererAgg
+        A renderer at that resolution, to measure the laid-out artists with.
+    """
+    fig.set_dpi(dpi)
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)  # (a no-op for a figure already frozen)
+        fig.set_layout_engine(None)  # (with the default rc: no engine, no layout pass)
+    return fig.canvas.get_renderer()
+
+
 def text_width(text, fontsize, **font):
     """Width of one line of ``text`` in points (mathtext measured as such), with the
     few per cent the rendered glyphs take beyond the outline.

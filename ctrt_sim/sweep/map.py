@@ -264,11 +264,57 @@ def _mark(spec, mat, T0):
 # ----------------------------------------------------------------------------- writing
 
 
-def _cell(v) -> str:
-    if isinstance(v, str):
-        return v
-    v = float(v)
-    return "" if not math.isfinite(v) else repr(v)
+def _texts(a) -> np.ndarray:
+    """The cells of one column as text, whole: strings as they are, numbers as their
+    ``repr`` (which reads back to the same float), an empty cell where undefined.
+    Each distinct value is formatted once."""
+    a = np.asarray(a).ravel()
+    if a.dtype == object:
+        return a.astype(str).astype(object)
+    # by bit pattern, so that -0.0 keeps its sign
+    bits, inv = np.unique(a.astype(float).view(np.int64), return_inverse=True)
+    txt = np.array(
+        [repr(v) if math.isfinite(v) else "" for v in bits.view(float).tolist()] or [""],
+        dtype=object,
+    )
+    return txt[inv.ravel()]
+
+
+def _field(text: str) -> str:
+    """One field as the ``csv`` module writes it (quoted if it has to be)."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    csv.writer(buf).writerow([text, ""])
+    return buf.getvalue()[: -len(",\r\n")]
+
+
+def map_csv_text(res: MapResult) -> str:
+    """The text of ``map.csv`` (what :func:`write_map_csv` writes), built column by column.
+
+    Parameters
+    ----------
+    res : MapResult
+        The computed map.
+
+    Returns
+    -------
+    str
+        One header line and one row per (material, mu_s, r_c), rows in that order
+        (``mu_s`` the slower), lines ended by ``CRLF`` as the ``csv`` module ends them.
+    """
+    keys = [{"T_release_T0": "T_release"}.get(c, c) for c in MAP_COLUMNS[1:]]
+    parts = [",".join(MAP_COLUMNS) + "\r\n"]
+    for label in res.labels:
+        d = res.data[label]
+        n = d["r_c"].size
+        cols = [np.full(n, _field(label), dtype=object)]
+        cols += [_texts(d[k]) if k in d else np.full(n, "", dtype=object) for k in keys]
+        rows = [",".join(r) for r in zip(*(c.tolist() for c in cols), strict=True)]
+        if rows:
+            parts.append("\r\n".join(rows) + "\r\n")
+    return "".join(parts)
 
 
 def write_map_csv(res: MapResult, path: Path) -> None:
@@ -281,15 +327,5 @@ def write_map_csv(res: MapResult, path: Path) -> None:
     path : str or Path
         The CSV file.
     """
-    import csv
-
-    keys = [{"T_release_T0": "T_release"}.get(c, c) for c in MAP_COLUMNS[1:]]
     with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(MAP_COLUMNS)
-        for label in res.labels:
-            d = res.data[label]
-            n_mu, n_rc = d["r_c"].shape
-            for i in range(n_mu):
-                for j in range(n_rc):
-                    w.writerow([label] + [_cell(d[k][i, j]) if k in d else "" for k in keys])
+        fh.write(map_csv_text(res))

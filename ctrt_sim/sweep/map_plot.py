@@ -14,13 +14,14 @@ from pathlib import Path
 import numpy as np
 
 from ..model.catalog import get_material, label
-from ..output._mpl import blank
+from ..output._mpl import blank, freeze_layout
 from .map import PAPER_MU_LATEX_AL, PAPER_RC_RANGE, MapResult
 
 # what bounds the release tension, where a model bounds it (see the README)
 _PLATEAU = {"neo-hookean": ": release below $T_0/4$ (its plateau at large stretch)"}
 GREY, ORANGE, DARK, FAILED = "#bdbdbd", "#f6c9a3", "#555555", "#ff4d4d"
 STAR = "#ff2fb0"
+DPI = 110  # map.png's resolution
 
 
 def _title(model: str, params: dict) -> str:
@@ -235,13 +236,15 @@ def _suptitle(fig, spec):
     )
 
 
-def map_figure(res: MapResult):
-    """The figure of :func:`plot_map`.
+def map_figure(res: MapResult, dpi: float = DPI):
+    """The figure of :func:`plot_map`, laid out for ``dpi`` (and not drawn yet).
 
     Parameters
     ----------
     res : MapResult
         From :func:`ctrt_sim.sweep.map.compute_map`.
+    dpi : float
+        The resolution it will be saved at.
 
     Returns
     -------
@@ -266,15 +269,13 @@ def map_figure(res: MapResult):
             sec.set_ylabel(f"in N/m  ($T_0$ = {T0:.4g} N/m)", labelpad=2)
     _legend(fig, res)
     _suptitle(fig, res.spec)
-    _drop_cut_labels(fig)
+    _drop_cut_labels(fig, freeze_layout(fig, dpi))
     return fig
 
 
-def _drop_cut_labels(fig):
+def _drop_cut_labels(fig, r):
     """Remove any contour label that the laid-out axes would cut (a safety net: the
-    spots are chosen inside)."""
-    fig.canvas.draw()
-    r = fig.canvas.get_renderer()
+    spots are chosen inside), measured with the renderer ``r``, without drawing."""
     for ax in fig.axes:
         box = ax.get_window_extent(r)
         for t in list(ax.texts):
@@ -304,7 +305,7 @@ def plot_map(res: MapResult, path: Path) -> None:
     -------
     None
     """
-    map_figure(res).savefig(path, dpi=110)
+    map_figure(res, DPI).savefig(path, dpi=DPI)  # one draw: the layout is done
 
 
 def _inv(x):
