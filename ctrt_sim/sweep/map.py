@@ -56,6 +56,7 @@ MAP_COLUMNS = [
     "T_release_N_per_m",
     "edge_force_N",
 ]
+CSV_KEYS = [{"T_release_T0": "T_release"}.get(c, c) for c in MAP_COLUMNS[1:]]  # data keys
 
 
 @dataclass
@@ -69,6 +70,7 @@ class MapResult:
     marks: dict[str, dict] = field(default_factory=dict)  # values at spec.mark
     wall_s: float = 0.0
     workers: int = 1
+    csv_rows: dict[str, str] = field(default_factory=dict)  # map.csv rows formatted by a pool
 
 
 # ----------------------------------------------------------------------------- solving
@@ -164,19 +166,23 @@ def release_map(r_c, mu_s, *, material="neo-hookean", r_m: float = 1.2, rtol: fl
 
 
 def _columns(model, params, cols, spec):
-    """One task of a parallel map: ``release_map`` on the r_c columns ``cols`` (indices)."""
+    """One task of a parallel map: ``release_map`` on the r_c columns ``cols`` (indices),
+    with the unit columns, and the text of its map.csv cells (formatted here, in the
+    worker, so that the writing is shared out too)."""
     t = time.perf_counter()
     mat = get_material(model, **params)
     rc = [spec.r_c[j] for j in cols]
-    d = release_map(rc, spec.mu_s, material=mat, r_m=spec.r_m, rtol=spec.rtol)
-    return d, time.perf_counter() - t
+    d = _with_units(release_map(rc, spec.mu_s, material=mat, r_m=spec.r_m, rtol=spec.rtol), spec)
+    texts = {k: _texts(d[k]).reshape(d["r_c"].shape) for k in CSV_KEYS if k in d}
+    return d, texts, time.perf_counter() - t
 
 
 def _solve_parallel(spec: MapSpec, workers: int) -> dict:
-    """``{(model, params) index: (data, seconds)}``: every material's columns split into
-    ``workers`` interleaved sets (small r_c, the costly columns, spread evenly) and solved
-    on a process pool. Elements are solved independently, so the result equals the
-    serial one exactly."""
+    """``{(model, params) index: (data, seconds, csv rows)}``: every material's columns
+    split into ``workers`` interleaved sets (small r_c, the costly columns, spread
+    evenly) and solved on a process pool, which also formats the cells; a material's
+    rows are joined here while the pool solves the next. Elements are solved
+    independently, so the result equals the serial one exactly."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
@@ -190,17 +196,34 @@ def _solve_parallel(spec: MapSpec, workers: int) -> dict:
             for i, (model, params) in enumerate(spec.materials)
             for k, cols in enumerate(chunks)
         }
-        for i in range(len(spec.materials)):
+        for i, (model, params) in enumerate(spec.materials):
             parts = [futs[(i, k)].result() for k in range(len(chunks))]
-            data = {}
-            for key in parts[0][0]:
-                first = parts[0][0][key]
-                v = np.empty((len(spec.mu_s), n), dtype=first.dtype)
-                for (d, _), cols in zip(parts, chunks, strict=True):
-                    v[:, cols] = d[key]
-                data[key] = v
-            out[i] = (data, sum(sec for _, sec in parts))
+            data, texts = (_merge([p[m] for p in parts], chunks, n) for m in (0, 1))
+            label = repr(get_material(model, **params))
+            out[i] = (data, sum(p[2] for p in parts), _csv_rows(label, data, texts))
     return out
+
+
+def _merge(parts, chunks, n):
+    """Arrays of the column sets ``chunks`` put back together (``n`` columns)."""
+    merged = {}
+    for key, first in parts[0].items():
+        v = np.empty((first.shape[0], n), dtype=first.dtype)
+        for d, cols in zip(parts, chunks, strict=True):
+            v[:, cols] = d[key]
+        merged[key] = v
+    return merged
+
+
+def _with_units(d, spec):
+    """``d`` with the release tension in N/m and the pull on the held edge, with ``[units]``."""
+    T0 = spec.T0_N_per_m
+    if T0 is not None:
+        d["T_release_N_per_m"] = d["T_release"] * T0
+        d["edge_force_N"] = capstan.edge_force_N(
+            d["T_release"], T0, d["R_rim"], spec.units["coin_radius_mm"]
+        )
+    return d
 
 
 def compute_map(spec: MapSpec, workers: int | None = None) -> MapResult:
@@ -213,7 +236,8 @@ def compute_map(spec: MapSpec, workers: int | None = None) -> MapResult:
     workers : int, optional
         Local processes. With more than one, and at least ``PARALLEL_MIN_POINTS`` points,
         the materials' ``r_c`` columns are shared out on a process pool (results are
-        identical to a serial run); otherwise everything runs here.
+        identical to a serial run), and so is formatting their map.csv rows; otherwise
+        everything runs here.
 
     Returns
     -------
@@ -227,25 +251,20 @@ def compute_map(spec: MapSpec, workers: int | None = None) -> MapResult:
     parallel = workers is not None and workers > 1 and n_points >= PARALLEL_MIN_POINTS
     solved = _solve_parallel(spec, workers) if parallel else {}
     res.workers = workers if parallel else 1
-    T0 = spec.T0_N_per_m
     for i, (model, params) in enumerate(spec.materials):
         mat = get_material(model, **params)
         label = repr(mat)
         if i in solved:
-            d, res.seconds[label] = solved[i]
+            d, res.seconds[label], res.csv_rows[label] = solved[i]
         else:
             t = time.perf_counter()
             d = release_map(spec.r_c, spec.mu_s, material=mat, r_m=spec.r_m, rtol=spec.rtol)
+            d = _with_units(d, spec)
             res.seconds[label] = time.perf_counter() - t
-        if T0 is not None:
-            d["T_release_N_per_m"] = d["T_release"] * T0
-            d["edge_force_N"] = capstan.edge_force_N(
-                d["T_release"], T0, d["R_rim"], spec.units["coin_radius_mm"]
-            )
         res.labels.append(label)
         res.data[label] = d
         if spec.mark is not None:
-            res.marks[label] = _mark(spec, mat, T0)
+            res.marks[label] = _mark(spec, mat, spec.T0_N_per_m)
     res.wall_s = time.perf_counter() - t0
     return res
 
@@ -304,17 +323,26 @@ def map_csv_text(res: MapResult) -> str:
         One header line and one row per (material, mu_s, r_c), rows in that order
         (``mu_s`` the slower), lines ended by ``CRLF`` as the ``csv`` module ends them.
     """
-    keys = [{"T_release_T0": "T_release"}.get(c, c) for c in MAP_COLUMNS[1:]]
     parts = [",".join(MAP_COLUMNS) + "\r\n"]
     for label in res.labels:
-        d = res.data[label]
-        n = d["r_c"].size
-        cols = [np.full(n, _field(label), dtype=object)]
-        cols += [_texts(d[k]) if k in d else np.full(n, "", dtype=object) for k in keys]
-        rows = [",".join(r) for r in zip(*(c.tolist() for c in cols), strict=True)]
-        if rows:
-            parts.append("\r\n".join(rows) + "\r\n")
+        rows = res.csv_rows.get(label)
+        parts.append(rows if rows is not None else _csv_rows(label, res.data[label]))
     return "".join(parts)
+
+
+def _csv_rows(label, d, texts=None) -> str:
+    """The rows of one material (each line ended by ``CRLF``), from its arrays ``d`` or
+    from their cells already formatted, ``texts``."""
+    texts = texts or {}
+    n = d["r_c"].size
+    cols = [np.full(n, _field(label), dtype=object)]
+    for k in CSV_KEYS:
+        if k in texts:
+            cols.append(texts[k].ravel())
+        else:
+            cols.append(_texts(d[k]) if k in d else np.full(n, "", dtype=object))
+    rows = [",".join(r) for r in zip(*(c.tolist() for c in cols), strict=True)]
+    return "\r\n".join(rows) + "\r\n" if rows else ""
 
 
 def write_map_csv(res: MapResult, path: Path) -> None:

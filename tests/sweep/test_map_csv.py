@@ -78,3 +78,16 @@ def test_awkward_values_and_labels_are_written_as_before(result, tmp_path):
     reference_write(res, b)
     assert a.read_bytes() == b.read_bytes()
     assert b'"weird, ""quoted"" label"' in a.read_bytes() and b",-0.0," in a.read_bytes()
+
+
+def test_a_pool_writes_the_same_bytes(result, tmp_path, monkeypatch):
+    """Two workers solve and format the cells; the file is the serial one."""
+    import ctrt_sim.sweep.map as mapmod
+
+    monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 1)
+    pooled = compute_map(result.spec, workers=2)
+    assert pooled.workers == 2 and set(pooled.csv_rows) == set(pooled.labels)
+    a, b = tmp_path / "pool.csv", tmp_path / "serial.csv"
+    write_map_csv(pooled, a)
+    reference_write(result, b)
+    assert a.read_bytes() == b.read_bytes()
