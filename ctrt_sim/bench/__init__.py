@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from ..output.writers import write_text
-from . import goals
+from . import commands, goals
 from .plots import plot_stepping, plot_work_precision
 from .scaling import scaling_benchmark
 from .studies import (
@@ -118,6 +118,10 @@ def run_goals(quick: bool, repeats: int, log=None) -> list[dict]:
         ("100 x output steps", lambda: goals.goal_steps(heavy, quick)),
         ("run with GIF", lambda: goals.goal_animation(heavy, quick)),
         ("the map", lambda: goals.goal_map(quick)),
+        (
+            "whole commands against a one-figure process",
+            lambda: commands.goal_commands(repeats, quick),
+        ),
     ):
         log(f"  goal: {what}")
         rows += fn()

@@ -13,9 +13,18 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import CtrtError
+from ..output._mpl import freeze_layout
 from ..output.writers import save_figure
 from ._draw import figure, plot_validity
-from .curves import crossings, fold_end, mu_vs_rh, profile_state, release_locus, rh_vs_rc
+from .curves import (
+    crossings,
+    fold_end,
+    mu_vs_rh,
+    profile_state,
+    release_locus,
+    rh_vs_rc,
+    shared_curves,
+)
 from .data import (
     fig06_data,
     fig12_data,
@@ -67,6 +76,8 @@ __all__ = [
     "rh_vs_rc",
 ]
 
+DPI = 120  # the PNGs' resolution
+
 FIGURES = {
     "fig06_Rh_vs_rc": (fig06_data, build_fig06),
     "fig07_R_profiles": (profiles_data, build_fig07),
@@ -89,7 +100,9 @@ FIGURES = {
 
 def make_figures(out, names=None, log=None, on_error=None) -> list[Path]:
     """Write the figures ``names`` (default: all of :data:`FIGURES`) as ``out/NAME.png``;
-    returns the paths written. Data shared by several figures is computed once.
+    returns the paths written. Data shared by several figures is computed once (the
+    figures of one data function, and the curves two data functions both draw), and
+    each figure is laid out once and drawn once, when it is saved.
 
     A model failure (:class:`CtrtError`) in one figure is passed to ``on_error(name,
     err)`` and the others are still made; without ``on_error`` it is raised.
@@ -113,18 +126,21 @@ def make_figures(out, names=None, log=None, on_error=None) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     cache: dict = {}
     written = []
-    for name in names or FIGURES:
-        data_fn, build_fn = FIGURES[name]
-        try:
-            if data_fn not in cache:
-                cache[data_fn] = data_fn()
-            p = save_figure(build_fn(cache[data_fn]), out / f"{name}.png")
-        except CtrtError as err:
-            if on_error is None:
-                raise
-            on_error(name, err)
-            continue
-        written.append(p)
-        if log:
-            log(p)
+    with shared_curves():  # a curve two figures draw is solved once
+        for name in names or FIGURES:
+            data_fn, build_fn = FIGURES[name]
+            try:
+                if data_fn not in cache:
+                    cache[data_fn] = data_fn()
+                fig = build_fn(cache[data_fn])
+                freeze_layout(fig, DPI)
+                p = save_figure(fig, out / f"{name}.png", dpi=DPI)
+            except CtrtError as err:
+                if on_error is None:
+                    raise
+                on_error(name, err)
+                continue
+            written.append(p)
+            if log:
+                log(p)
     return written

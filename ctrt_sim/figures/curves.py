@@ -8,6 +8,8 @@ but are not realizable carry ``valid = False``.
 
 from __future__ import annotations
 
+import contextlib
+import itertools
 import math
 
 import numpy as np
@@ -91,6 +93,48 @@ def rh_vs_rc(material, T_ext, *, r_m=R_M_DEFAULT, n=120, lo=0.01, grid=None):
         when the computed curve does not reach it (the states near the end are not
         realizable, or the end lies beyond the grid).
     """
+    return rh_curves(material, [T_ext], r_m=r_m, n=n, lo=lo, grid=grid)[0]
+
+
+def rh_curves(material, tensions, *, r_m=R_M_DEFAULT, n=120, lo=0.01, grid=None):
+    """:func:`rh_vs_rc` for several edge tensions, all states solved in one batch (and
+    those already solved for another figure of the same run taken from there).
+
+    Parameters
+    ----------
+    material : str or Material
+        The sheet's material.
+    tensions : sequence of float
+        The curves' edge tensions (T0).
+    r_m, n, lo, grid
+        As for :func:`rh_vs_rc`.
+
+    Returns
+    -------
+    list of dict
+        One curve per tension, as :func:`rh_vs_rc`.
+    """
+    key = _key("rh", material, r_m, n, lo, None if grid is None else np.asarray(grid).tobytes())
+    memo = _memo()
+    todo = [float(T) for T in dict.fromkeys(tensions) if (key, float(T)) not in memo]
+    plans = [_rh_plan(material, T, r_m, n, lo, grid) for T in todo]
+    if plans:
+        r_c = np.concatenate([p[0] for p in plans])
+        T = np.concatenate([np.full(p[0].size, t) for p, t in zip(plans, todo, strict=True)])
+        d = equilibrium_batch(r_c, T, material=material, r_m=r_m)
+        at = np.cumsum([0] + [p[0].size for p in plans])
+        for k, (t, (x, end)) in enumerate(zip(todo, plans, strict=True)):
+            sl = slice(at[k], at[k + 1])
+            ok = d["valid"][sl] & np.isfinite(d["R_h"][sl])
+            if not (ok[-1] and math.isfinite(end)):
+                end = math.nan
+            curve = dict(T_ext=t, r_c=x[ok], R_h=d["R_h"][sl][ok], r_c_end=end)
+            memo[(key, t)] = curve
+    return [memo[(key, float(T))] for T in tensions]
+
+
+def _rh_plan(material, T_ext, r_m, n, lo, grid):
+    """The ``r_c`` of one curve of :func:`rh_curves` and the fold's end."""
     if grid is not None:
         lo = float(np.min(grid))
     end = fold_end(T_ext, material, r_m, lo=lo)
@@ -105,11 +149,38 @@ def rh_vs_rc(material, T_ext, *, r_m=R_M_DEFAULT, n=120, lo=0.01, grid=None):
         r_c = r_c[r_c < hi]
     if math.isfinite(end):  # a few points right at the end, where R_h bends up to 1
         r_c = np.concatenate([r_c, end - (end - r_c[-1]) * np.geomspace(0.3, 1e-4, 4)])
-    d = equilibrium_batch(r_c, T_ext, material=material, r_m=r_m)
-    ok = d["valid"] & np.isfinite(d["R_h"])
-    if not (ok[-1] and math.isfinite(end)):
-        end = math.nan
-    return dict(T_ext=float(T_ext), r_c=r_c[ok], R_h=d["R_h"][ok], r_c_end=end)
+    return r_c, end
+
+
+# curves solved once per run of the figures (see shared_curves); None: not sharing
+_SHARED: dict | None = None
+
+
+def _memo() -> dict:
+    """The run's shared curves, or a dict of one call's own."""
+    return _SHARED if _SHARED is not None else {}
+
+
+def _key(kind, material, *args):
+    return (kind, repr(get_material(material)), *args)
+
+
+@contextlib.contextmanager
+def shared_curves():
+    """Within this block every curve of :func:`rh_curves` and :func:`release_loci` is
+    solved once and handed to every figure that asks for it again.
+
+    Returns
+    -------
+    context manager
+    """
+    global _SHARED
+    outer = _SHARED
+    _SHARED = {} if outer is None else outer
+    try:
+        yield
+    finally:
+        _SHARED = outer
 
 
 def refine(x, ys, f, *, scales, tol=1.5e-3, rounds=7):
@@ -136,25 +207,48 @@ def refine(x, ys, f, *, scales, tol=1.5e-3, rounds=7):
     tuple
         ``(x, ys)`` with the new points merged in, in order of ``x``.
     """
-    x, ys = np.asarray(x, float), [np.asarray(y, float) for y in ys]
-    todo = np.ones(max(x.size - 1, 0), bool)
+    return refine_many([(x, ys)], lambda xms: [f(xms[0])], scales=scales, tol=tol, rounds=rounds)[0]
+
+
+def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7):
+    """:func:`refine` on several curves at once: each round evaluates the midpoints of
+    all of them in one call, ``f([xm, ...]) -> [(list of ndarray, ok), ...]``.
+
+    Parameters
+    ----------
+    curves : list of tuple
+        ``(x, ys)`` per curve, as for :func:`refine`.
+    f : callable
+        The curves at new abscissae, one entry per curve.
+    scales, tol, rounds
+        As for :func:`refine`.
+
+    Returns
+    -------
+    list of tuple
+        ``(x, ys)`` per curve, refined.
+    """
+    xs = [np.asarray(x, float) for x, _ in curves]
+    yss = [[np.asarray(y, float) for y in ys] for _, ys in curves]
+    todo = [np.ones(max(x.size - 1, 0), bool) for x in xs]
     for _ in range(rounds):
-        i = np.flatnonzero(todo)
-        if i.size == 0:
+        idx = [np.flatnonzero(t) for t in todo]
+        if not any(i.size for i in idx):
             break
-        xm = 0.5 * (x[i] + x[i + 1])
-        ym, ok = f(xm)
-        dev = np.zeros(xm.size)
-        for y, m, sc in zip(ys, ym, scales, strict=True):
-            dev = np.maximum(dev, np.abs(m - 0.5 * (y[i] + y[i + 1])) / sc)
-        ok = ok & np.isfinite(dev)
-        bad = xm[ok & (dev > tol)]
-        x = np.concatenate([x, xm[ok]])
-        ys = [np.concatenate([y, m[ok]]) for y, m in zip(ys, ym, strict=True)]
-        order = np.argsort(x)
-        x, ys = x[order], [y[order] for y in ys]
-        todo = np.isin(x[:-1], bad) | np.isin(x[1:], bad)
-    return x, ys
+        xms = [0.5 * (x[i] + x[i + 1]) for x, i in zip(xs, idx, strict=True)]
+        for c, (xm, (ym, ok)) in enumerate(zip(xms, f(xms), strict=True)):
+            i, x, ys = idx[c], xs[c], yss[c]
+            dev = np.zeros(xm.size)
+            for y, m, sc in zip(ys, ym, scales, strict=True):
+                dev = np.maximum(dev, np.abs(m - 0.5 * (y[i] + y[i + 1])) / sc)
+            ok = ok & np.isfinite(dev)
+            bad = xm[ok & (dev > tol)]
+            x = np.concatenate([x, xm[ok]])
+            ys = [np.concatenate([y, m[ok]]) for y, m in zip(ys, ym, strict=True)]
+            order = np.argsort(x)
+            xs[c], yss[c] = x[order], [y[order] for y in ys]
+            todo[c] = np.isin(xs[c][:-1], bad) | np.isin(xs[c][1:], bad)
+    return list(zip(xs, yss, strict=True))
 
 
 def _mu_rest(material, r_c, r_m):
@@ -164,13 +258,19 @@ def _mu_rest(material, r_c, r_m):
         return math.nan
 
 
-def _locus_at(material, mu, r_m):
-    """``f(r_c) -> ([T_release, R_h], ok)`` for :func:`refine`."""
+def _loci_at(material, mus, r_m):
+    """``f([x, ...]) -> [([T_release, R_h], ok), ...]`` for :func:`refine_many`: the
+    locus of each ``mu`` at its own ``r_c``, all in one batch."""
 
-    def f(x):
+    def f(xs):
+        x = np.concatenate(xs)
+        mu = np.concatenate([np.full(v.size, m) for v, m in zip(xs, mus, strict=True)])
+        if not x.size:
+            return [([v, v], v.astype(bool)) for v in xs]
         d = release_tension_batch(x, mu, material=material, r_m=r_m)
         ok = d["holds"] & np.isfinite(d["R_h"]) & np.isfinite(d["T_release"])
-        return [d["T_release"], d["R_h"]], ok
+        at = np.cumsum([0] + [v.size for v in xs])
+        return [([d["T_release"][a:b], d["R_h"][a:b]], ok[a:b]) for a, b in itertools.pairwise(at)]
 
     return f
 
@@ -199,13 +299,58 @@ def release_locus(material, mu, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99, tol
         ``r_c`` is found (``ends``) and the locus is closed there at ``T_release = 0``,
         on the ``T_ext = 0`` curve.
     """
-    r_c = np.linspace(lo, hi, n)
-    r_c = r_c[
-        get_material(material).top_within_limit(r_c)
-    ]  # beyond a stretch limit the batch cannot integrate
-    d = release_tension_batch(r_c, mu, material=material, r_m=r_m)
-    ok = d["holds"] & np.isfinite(d["R_h"]) & np.isfinite(d["T_release"])
-    f = d["mu_rest"] - mu
+    return release_loci(material, [mu], r_m=r_m, n=n, lo=lo, hi=hi, tol=tol)[0]
+
+
+def release_loci(material, mus, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99, tol=1.5e-3):
+    """:func:`release_locus` for several ``mu``: every batch (the grid, the points near
+    the ends, each round of refinement) solves all loci at once; loci already solved
+    for another figure of the same run are taken from there.
+
+    Parameters
+    ----------
+    material : str or Material
+        The sheet's material.
+    mus : sequence of float
+        The friction coefficients.
+    r_m, n, lo, hi, tol
+        As for :func:`release_locus`.
+
+    Returns
+    -------
+    list of dict
+        One locus per ``mu``, as :func:`release_locus`.
+    """
+    key = _key("locus", material, r_m, n, lo, hi, tol)
+    memo = _memo()
+    todo = [float(m) for m in dict.fromkeys(mus) if (key, float(m)) not in memo]
+    if todo:
+        r_c = np.linspace(lo, hi, n)
+        # beyond a stretch limit the batch cannot integrate
+        r_c = r_c[get_material(material).top_within_limit(r_c)]
+        d = release_tension_batch(
+            np.tile(r_c, len(todo)), np.repeat(todo, r_c.size), material=material, r_m=r_m
+        )
+        d = {k: v.reshape(len(todo), r_c.size) for k, v in d.items()}
+        ok = d["holds"] & np.isfinite(d["R_h"]) & np.isfinite(d["T_release"])
+        starts = [
+            _locus_start(
+                material, m, r_m, r_c, d["T_release"][k], d["R_h"][k], ok[k], d["mu_rest"][k]
+            )
+            for k, m in enumerate(todo)
+        ]
+        extra = _loci_at(material, todo, r_m)([st[2] for st in starts])
+        curves = [_locus_join(material, r_m, st, ex) for st, ex in zip(starts, extra, strict=True)]
+        refined = refine_many(curves, _loci_at(material, todo, r_m), scales=[0.45, 1.0], tol=tol)
+        for m, st, (x_all, (T_all, R_all)) in zip(todo, starts, refined, strict=True):
+            memo[(key, m)] = dict(mu=m, r_c=x_all, R_h=R_all, T_release=T_all, ends=st[1])
+    return [memo[(key, float(m))] for m in mus]
+
+
+def _locus_start(material, mu, r_m, r_c, T, R_h, ok, mu_rest):
+    """One locus on the grid: ``(the grid's points, ends, their neighbours)``, the ends
+    where the rest state itself reaches ``mu_c = mu`` (Brent on the scalar solver)."""
+    f = mu_rest - mu
     ends, extra = [], []
     for i in np.flatnonzero(ok[:-1] != ok[1:]):
         if not (np.isfinite(f[i]) and np.isfinite(f[i + 1]) and f[i] * f[i + 1] < 0):
@@ -220,24 +365,22 @@ def release_locus(material, mu, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99, tol
         ends.append(x)
         inside = r_c[i] if ok[i] else r_c[i + 1]
         extra.append(x + (inside - x) * np.geomspace(0.5, 1e-3, 6))
-    x_all, R_all, T_all = r_c[ok], d["R_h"][ok], d["T_release"][ok]
-    if extra:
-        xe = np.concatenate(extra)
-        (Te, Re), ke = _locus_at(material, mu, r_m)(xe)
+    pts = (r_c[ok], R_h[ok], T[ok])
+    return pts, ends, np.concatenate(extra) if extra else np.array([])
+
+
+def _locus_join(material, r_m, start, extra):
+    """The grid's points, those near the ends and the ends themselves, in order of r_c."""
+    (x_all, R_all, T_all), ends, xe = start
+    (Te, Re), ke = extra
+    if ends:
         x0 = np.array(ends)
         R0 = np.array([equilibrium(x, 0.0, material=material, r_m=r_m).R_h for x in x0])
         x_all = np.concatenate([x_all, xe[ke], x0])
         R_all = np.concatenate([R_all, Re[ke], R0])
         T_all = np.concatenate([T_all, Te[ke], np.zeros(x0.size)])
     order = np.argsort(x_all)
-    x_all, (T_all, R_all) = refine(
-        x_all[order],
-        [T_all[order], R_all[order]],
-        _locus_at(material, mu, r_m),
-        scales=[0.45, 1.0],
-        tol=tol,
-    )
-    return dict(mu=float(mu), r_c=x_all, R_h=R_all, T_release=T_all, ends=ends)
+    return x_all[order], [T_all[order], R_all[order]]
 
 
 def crossings(locus, T_ext):

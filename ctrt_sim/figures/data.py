@@ -17,7 +17,7 @@ from ..model.catalog import shipped
 from ..output.timeline import timeline_data as run_timeline
 from ..sim.scene import load_scene
 from ..sim.stepper import simulate
-from .curves import crossings, mu_vs_rh, profile_state, release_locus, rh_vs_rc
+from .curves import crossings, mu_vs_rh, profile_state, release_loci, rh_curves, rh_vs_rc
 
 PROFILE_RC = (0.5, 0.2)  # Figs. 7-9, 13, 14: panels (a) and (b)
 TENSIONS = (0.0, 0.05, 0.10, 0.15, 0.20)  # "various" T_ext in T0, below T_max(0.5)
@@ -52,7 +52,7 @@ def fig06_data(tensions=TENSIONS, r_m=R_M):
     return dict(
         material="hookean",
         r_m=r_m,
-        curves=[rh_vs_rc("hookean", T, r_m=r_m) for T in tensions],
+        curves=rh_curves("hookean", tensions, r_m=r_m),
     )
 
 
@@ -249,8 +249,8 @@ def fig17_data(tensions=TENSIONS, mus=FIG17_MU, r_m=R_M, material="neo-hookean")
     -------
     dict
     """
-    curves = [rh_vs_rc(material, T, r_m=r_m) for T in tensions]
-    loci = [release_locus(material, mu, r_m=r_m) for mu in mus]
+    curves = rh_curves(material, tensions, r_m=r_m)
+    loci = release_loci(material, mus, r_m=r_m)
     cross = [
         dict(T_ext=c["T_ext"], mu=lo["mu"], point=crossings(lo, c["T_ext"]))
         for lo in loci
@@ -277,11 +277,12 @@ def materials_rh_data(tensions=(0.0, 0.10), r_m=R_M):
     -------
     dict
     """
+    curves = {k: rh_curves(m, tensions, r_m=r_m) for k, m in materials()}
     return dict(
         r_m=r_m,
         panels=[
-            dict(T_ext=T, curves={k: rh_vs_rc(m, T, r_m=r_m) for k, m in materials()})
-            for T in tensions
+            dict(T_ext=T, curves={k: c[i] for k, c in curves.items()})
+            for i, T in enumerate(tensions)
         ],
     )
 
@@ -332,7 +333,7 @@ def materials_release_data(mus=(0.6, 1.1), r_m=R_M, n=60):
         tm = equilibrium_batch(r_c, 0.0, material=m, r_m=r_m)["T_max"]
         ok = np.isfinite(tm) & m.top_within_limit(r_c)
         out["tmax"][k] = dict(r_c=r_c[ok], T_max=tm[ok])
-        out["release"][k] = [release_locus(m, mu, r_m=r_m, n=n, lo=0.05, hi=0.95) for mu in mus]
+        out["release"][k] = release_loci(m, mus, r_m=r_m, n=n, lo=0.05, hi=0.95)
     return out
 
 

@@ -99,12 +99,12 @@ def runaway_data(n_r: int = 72, n_s: int = 36, r_m: float = R_M_DEFAULT) -> dict
         r_c = grid if lock is None else np.union1d(grid, [lock * (1 + 1e-6)])
         d = slope_map(model, params, r_c, s, r_m)
         ok = mat.top_within_limit(r_c)
-        rel = {}
-        for mu in RELEASE_MU:
-            v = np.full(len(r_c), np.nan)
-            if ok.any():
-                v[ok] = release_tension_batch(r_c[ok], mu, material=mat, r_m=r_m)["T_release"]
-            rel[mu] = v
+        rel = np.full((len(RELEASE_MU), len(r_c)), np.nan)
+        if ok.any():  # every friction in one batch
+            rel[:, ok] = release_tension_batch(
+                r_c[ok][None, :], np.asarray(RELEASE_MU)[:, None], material=mat, r_m=r_m
+            )["T_release"]
+        rel = dict(zip(RELEASE_MU, rel, strict=True))
         falling = r_c[np.nan_to_num(d["slope"][0], nan=1.0) < 0]
         panels.append(
             dict(

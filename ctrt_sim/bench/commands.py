@@ -1,0 +1,140 @@
+"""What users wait for around the solvers: whole commands, as processes, against a fresh
+process that imports matplotlib and saves one figure (the least a picture costs).
+
+Rows as in :mod:`.goals` (``{goal, measure, value, unit, target, ...}``), measured side
+by side: the baseline and each command alternate, repeat by repeat, and a ratio is the
+median of the repeat ratios.
+
+7. ``sweep will_it_work_sweep`` (the shipped map, 100 x 100 x 4) at most 4 x the baseline.
+8. ``figures`` (the paper's figure set) at most 10 x the baseline.
+9. the 300 x 300 x 4 map, end to end: 2 workers at most 1/1.75 of the time of 1.
+10. (full bench only) a 1000 x 1000 map, per material.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .._resources import scenario_path
+from .goals import _ratios, _row
+
+SWEEP_TARGET = 4.0  # `ctrt-sim sweep will_it_work_sweep` / one-figure process
+FIGURES_TARGET = 10.0  # `ctrt-sim figures` / one-figure process
+SCALING_TARGET = 1.75  # the 300 x 300 x 4 map: 1 worker / 2 workers, end to end
+BASELINE = (
+    "from matplotlib.figure import Figure; from matplotlib.backends.backend_agg import "
+    "FigureCanvasAgg; import sys; f = Figure(); FigureCanvasAgg(f); f.savefig(sys.argv[1])"
+)
+
+
+def _timed(args) -> float:
+    """Seconds of one process ``python args`` (it must succeed)."""
+    t = time.perf_counter()
+    subprocess.run([sys.executable, *args], capture_output=True, check=True)
+    return time.perf_counter() - t
+
+
+def map_sweep_file(folder: Path, n: int) -> Path:
+    """The shipped will-it-work sweep with an ``n`` x ``n`` grid, written into ``folder``.
+
+    Parameters
+    ----------
+    folder : Path
+        Where to write it.
+    n : int
+        Points along ``r_c`` and along ``mu_s``.
+
+    Returns
+    -------
+    Path
+    """
+    text = Path(scenario_path("will_it_work_sweep.toml")).read_text()
+    text = re.sub(r"num = \d+", f"num = {n}", text)
+    p = folder / f"map{n}_sweep.toml"
+    p.write_text(text)
+    return p
+
+
+def goal_commands(repeats: int, quick: bool) -> list[dict]:
+    """Goals 7-9 (and 10 without ``quick``): whole commands against the baseline.
+
+    Parameters
+    ----------
+    repeats : int
+        Interleaved repeats of the short commands (the figure set and the large map run
+        fewer: they take tens of seconds each).
+    quick : bool
+        Skip the 1000 x 1000 map.
+
+    Returns
+    -------
+    list of dict
+    """
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        base = ["-c", BASELINE, str(tmp / "one.png")]
+        sweep = ["-m", "ctrt_sim", "sweep", "will_it_work_sweep", "--out", str(tmp / "w")]
+        figs = ["-m", "ctrt_sim", "figures", "--out", str(tmp / "f")]
+        _timed(base), _timed(sweep)  # warm the disk caches
+        heavy = 1 if quick else max(2, repeats // 5)
+        b, s, f = [], [], []
+        for k in range(max(repeats // 3, heavy, 1)):
+            b.append(_timed(base))
+            s.append(_timed(sweep))
+            if k < heavy:
+                f.append(_timed(figs))
+        rows = [
+            _row("7-8 commands", "one-figure matplotlib process (the baseline)", b, "s"),
+            _row("7 sweep", "ctrt-sim sweep will_it_work_sweep, process", s, "s"),
+            _row("7 sweep", "sweep / baseline", _ratios(s, b), "x", SWEEP_TARGET),
+            _row("8 figures", "ctrt-sim figures, process", f, "s"),
+            _row("8 figures", "figures / baseline", _ratios(f, b[: len(f)]), "x", FIGURES_TARGET),
+        ]
+        rows += _scaling(tmp, heavy)
+        if not quick:
+            rows += _big_map(tmp)
+    return rows
+
+
+def _scaling(tmp: Path, repeats: int) -> list[dict]:
+    """Goal 9: ``ctrt-sim sweep`` on the 300 x 300 x 4 map, ``--workers 1`` and ``2``."""
+    spec = map_sweep_file(tmp, 300)
+    runs = {1: [], 2: []}
+    for _ in range(repeats):
+        for w in (1, 2):
+            out = tmp / f"m300_{w}"
+            runs[w].append(
+                _timed(
+                    ["-m", "ctrt_sim", "sweep", str(spec), "--workers", str(w), "--out", str(out)]
+                )
+            )
+    return [
+        _row("9 map scaling", "300 x 300 x 4 map, --workers 1, process", runs[1], "s"),
+        _row("9 map scaling", "300 x 300 x 4 map, --workers 2, process", runs[2], "s"),
+        _row(
+            "9 map scaling",
+            "1 worker / 2 workers (speedup)",
+            _ratios(runs[1], runs[2]),
+            "x",
+            SCALING_TARGET,
+            better="high",
+        ),
+    ]
+
+
+def _big_map(tmp: Path) -> list[dict]:
+    """Goal 10 (reported): a 1000 x 1000 map on every core, seconds per material."""
+    spec = map_sweep_file(tmp, 1000)
+    out = tmp / "m1000"
+    wall = _timed(["-m", "ctrt_sim", "sweep", str(spec), "--out", str(out)])
+    summary = json.loads((out / "sweep_summary.json").read_text())
+    rows = [_row("10 big map", "1000 x 1000 x 4 map, every core, process", [wall], "s")]
+    for label, sec in summary.get("map_seconds", {}).items():
+        rows.append(_row("10 big map", f"1000 x 1000, {label} (summed over workers)", [sec], "s"))
+    return rows
