@@ -90,7 +90,7 @@ def goal_commands(repeats: int, quick: bool) -> list[dict]:
             if k < heavy:
                 f.append(_timed(figs))
         rows = [
-            _row("7-8 commands", "one-figure matplotlib process (the baseline)", b, "s"),
+            _row("7-8 baseline", "one-figure matplotlib process (the baseline)", b, "s"),
             _row("7 sweep", "ctrt-sim sweep will_it_work_sweep, process", s, "s"),
             _row("7 sweep", "sweep / baseline", _ratios(s, b), "x", SWEEP_TARGET),
             _row("8 figures", "ctrt-sim figures, process", f, "s"),

@@ -43,6 +43,7 @@ def test_quick_bench_writes_tables_and_plots(installed_copy):
 
 
 GOALS = ("1 solve", "2 equilibrium", "3 warm start", "4 output steps", "5 animation", "6 map")
+GOALS += ("7-8 baseline", "7 sweep", "8 figures", "9 map scaling")  # (10: the full bench only)
 
 
 def _check_goals(folder):
