@@ -391,7 +391,7 @@ def goal_design(quick: bool) -> list[dict]:
     vals = [design(d).wall_s for _ in range(1 if quick else 3)]
     return [
         _row(
-            "7 design",
+            "11 design",
             f"{len(d.r_c)} stretches x {d.samples} samples ({d.material.spec()}), one core",
             vals,
             "s",

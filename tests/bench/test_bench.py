@@ -43,15 +43,9 @@ def test_quick_bench_writes_tables_and_plots(installed_copy):
     _check_goals(tmp_path)
 
 
-GOALS = (
-    "1 solve",
-    "2 equilibrium",
-    "3 warm start",
-    "4 output steps",
-    "5 animation",
-    "6 map",
-    "7 design",
-)
+GOALS = ("1 solve", "2 equilibrium", "3 warm start", "4 output steps", "5 animation", "6 map")
+GOALS += ("7-8 baseline", "7 sweep", "8 figures", "9 map scaling")  # (10: the full bench only)
+GOALS += ("11 design",)
 
 
 def _check_goals(folder):
