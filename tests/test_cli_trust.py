@@ -268,7 +268,11 @@ def test_load_scene_by_name_from_anywhere_and_scenes(tmp_path, monkeypatch):
     assert cs.load_scene("classic_quarter").name == "classic quarter push"
     assert cs.load_scene("classic_quarter.toml").name == "classic quarter push"
     listed = cs.scenes()
-    shipped = {p.stem for p in (ROOT / "scenarios").glob("*.toml") if "sweep" not in p.stem}
+    from ctrt_sim.sim._schema import kind_of, read_toml
+
+    shipped = {
+        p.stem for p in (ROOT / "scenarios").glob("*.toml") if kind_of(read_toml(p)) == "scene"
+    }
     assert set(listed) == shipped and "scenes" in cs.__all__
     lines = ctrt("scenes", cwd=tmp_path).stdout.splitlines()
     for name, what in listed.items():
