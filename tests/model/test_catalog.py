@@ -239,6 +239,33 @@ def test_an_installed_material_works_from_the_command_line(installed_yeoh):
     rows = (work / "sw" / "sweep.csv").read_text().splitlines()
     assert len(rows) == 3 and all(",ok," in r for r in rows[1:])
     assert "yeoh(C2=0.05)" in (work / "sw" / "map.csv").read_text()
+    design = textwrap.dedent(
+        """
+        [design]
+        name = "a quarter under a Yeoh sheet"
+        [coin]
+        diameter_mm = 24.26
+        [sheet]
+        model = "yeoh"
+        C2 = 0.1
+        shear_modulus_MPa = 0.4
+        thickness_mm = { uniform = [0.18, 0.22] }
+        [friction]
+        static = { uniform = [0.6, 1.1] }
+        kinetic_ratio = 0.8
+        [goal]
+        max_pull_N = 6.0
+        [search]
+        r_c = { from = 0.3, to = 0.6, num = 4 }
+        samples = 500
+        seed = 2
+        """
+    )
+    (work / "d.toml").write_text(design)
+    p = run("design", "d.toml", "--out", "dz")
+    assert p.returncode == 0, p.stderr
+    d = json.loads((work / "dz" / "design.json").read_text())
+    assert len(d["stretches"]) == 4 and "yeoh" in json.dumps(d["inputs"])
 
 
 def test_shipped_names_do_not_read_entry_points():
