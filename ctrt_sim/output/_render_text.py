@@ -111,6 +111,11 @@ def _landed(frame, drop: float, world, units) -> str:
     return out + (" (cup depth assumed)" if world is not None and not world.depth_given else "")
 
 
+def friction_number(mu: float) -> str:
+    """``mu_c`` in seven characters, never a rounded zero: ``  0.651`` or ``1.2e-05``."""
+    return f"{mu:7.3f}" if abs(mu) >= 0.01 or mu == 0 else f"{mu:7.1e}"
+
+
 def state_lines(row, e, zc: float, units) -> str:
     """The numbers of a drawn state: tension, the material on the edge, the hole, friction."""
     T = row["T_ext_T0"]
@@ -127,7 +132,7 @@ def state_lines(row, e, zc: float, units) -> str:
         f"r_c   {e.r_c:7.4f} (stretch {1 / e.r_c:.3g})",
         f"r_h   {e.r_h:7.4f}",
         f"R_h   {e.R_h:7.4f} (coin edge: 1)",
-        f"μ_c   {e.mu_c:7.3f}",
+        f"μ_c   {friction_number(e.mu_c)}",
         f"coin  {depth:5.2f} R_c"
         + (f" ({depth * units.coin_radius_mm:.1f} mm)" if units else "")
         + " down",

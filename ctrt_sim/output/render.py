@@ -198,13 +198,23 @@ def animation_notes(res, fps: int = 20) -> list[str]:
 
 
 def thickness_ticks(h_min: float) -> list[float]:
-    """At most five round ticks of the thickness colour bar over ``[h_min, 1]``."""
+    """At most five round ticks of the thickness colour bar over ``[h_min, 1]``; over more
+    than three decades only powers of ten, every ``k``-th, so that labels never touch."""
     if h_min >= LOG_BELOW:
         return [float(v) for v in np.linspace(h_min, 1.0, 4).round(2)]
+    decades = int(np.floor(-np.log10(h_min) + 1e-9))
+    if decades > 3:
+        step = -(-decades // 4)
+        return [10.0**-k for k in range(decades - (decades % step), -1, -step)]
     nice = [v * 10.0**k for k in range(-4, 1) for v in (1, 2, 5)]
     ticks = [v for v in nice if h_min <= v <= 1.0]
     step = -(-len(ticks) // 5)
     return ticks[::-1][::step][::-1]
+
+
+def thickness_label(v: float, pos=None) -> str:
+    """A colour-bar tick: ``0.05`` down to 0.001, ``1e-4`` style below."""
+    return f"{v:g}" if v >= 1e-3 else f"1e{int(round(np.log10(v)))}"
 
 
 class Movie:
@@ -241,7 +251,7 @@ class Movie:
             cax=fig.add_axes(RECTS["cbar"]),
             orientation="horizontal",
             ticks=thickness_ticks(norm.vmin),
-            format="%g",
+            format=thickness_label,
         )
         cb.ax.minorticks_off()
         cb.set_label("sheet thickness h / h0 (colour of the sheet)")

@@ -56,11 +56,21 @@ _TITLE_PT = 10.0
 REL = 1e-9  # values equal to this relative precision count as the same
 
 
-def _short(key: str, v: str) -> str:
+def digits(vals) -> int:
+    """The fewest significant digits (3 to 8) that tell the swept values apart: the
+    axis ticks and the legends print each value the same way."""
+    nums = [float(v) for v in vals if not isinstance(v, str)]
+    for n in range(3, 9):
+        if len({f"{v:.{n}g}" for v in nums}) == len(set(nums)):
+            return n
+    return 8
+
+
+def _short(key: str, v: str, n: int = 3) -> str:
     name = _SHORT.get(key, key if key.startswith("push.steps") else key.split(".")[-1])
     x = _num(v)
     if math.isfinite(x):
-        v = f"{x:.4g}"
+        v = f"{x:.{n}g}"
     return f"{name} = {v}" if name else v
 
 
@@ -196,7 +206,8 @@ def _log_axis(ax, which, vals):
     axis = ax.xaxis if which == "x" else ax.yaxis
     axis.set_major_locator(FixedLocator(list(vals)))
     axis.set_minor_locator(NullLocator())
-    getattr(ax, f"set_{which}ticks")(list(vals), [f"{v:.3g}" for v in vals])
+    n = digits(vals)
+    getattr(ax, f"set_{which}ticks")(list(vals), [f"{v:.{n}g}" for v in vals])
 
 
 def _outcome_panel(ax, sweep, rows, xy):
@@ -242,13 +253,15 @@ def _style(g, n, many, nest):
 
 
 _Y = {"tension": ("release_tension_T0",), "time": ("release_t_s", "ejection_t_s")}
+_NEVER = "never ejected: "
 
 
 def _coincide(groups, pos, kind) -> bool:
     """Whether two groups put a point at the same place in a panel of ``kind`` (within
     1 % of the panel's range)."""
+    keys = _Y[kind][-1:]  # the times: only the ejections are drawn per group (release: thin)
     pts = {
-        g: {(pos(r), _num(r[k])) for r in rs if r["status"] == "ok" for k in _Y[kind]}
+        g: {(pos(r), _num(r[k])) for r in rs if r["status"] == "ok" for k in keys}
         for g, rs in groups.items()
     }
     ys = [y for p in pts.values() for _, y in p if math.isfinite(y)]
@@ -326,14 +339,18 @@ def _column(axs, kinds, sweep, rows, x, varied, numeric, facts):
     many = len(groups) > 10
     pos = _position(x, cats)
     nest = {kind: _coincide(groups, pos, kind) for kind in kinds}
+    n_dig, never = [digits(sweep.values[keys.index(k)]) for k in others], {}
     for g, (gk, rs) in enumerate(sorted(groups.items())):
-        lab = None if many or not others else ", ".join(map(_short, others, gk))
+        lab = None if many or not others else ", ".join(map(_short, others, gk, n_dig))
         color = "0.55" if many else colormaps["tab10"](g % 10)
         ok = [r for r in sorted(rs, key=pos) if r["status"] == "ok"]
         for ax, kind in zip(axs, kinds, strict=True):
             lw, ms = _style(g, len(groups), many, nest[kind])
             draw = _draw_tension if kind == "tension" else _draw_time
-            draw(ax, pos, ok, color, lab, lw, ms, 2 + g)
+            ejects = kind == "tension" or any(r["ejected"] == "True" for r in ok)
+            if lab and not ejects:  # no line to name: the legend's title lists the group
+                never.setdefault(kind, []).append(lab)
+            draw(ax, pos, ok, color, lab if ejects else None, lw, ms, 2 + g)
     for ax, kind in zip(axs, kinds, strict=True):
         ax.set_xlabel(_label(x))
         ax.set_ylabel(_T_LABEL if kind == "tension" else "time (s)")
@@ -346,7 +363,9 @@ def _column(axs, kinds, sweep, rows, x, varied, numeric, facts):
             peak = next(_num(r["push_peak_T0"]) for r in rows if r["status"] == "ok")
             ax.axhline(peak, color="k", ls=":", lw=1, label="push peak")
         if (others and not many) or (kind == "tension" and facts["peak_line"]):
-            ax.legend(fontsize=7.5, loc="best")
+            title = _NEVER + "; ".join(never[kind]) if never.get(kind) else None
+            h, labels = ax.get_legend_handles_labels()
+            ax.legend(h, labels, fontsize=7.5, loc="best", title=title, title_fontsize=7.5)
 
 
 def _marker_legend(fig, kinds, rows):

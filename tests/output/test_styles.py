@@ -63,12 +63,18 @@ def _panels(res):
 
 def test_every_event_kind_has_one_style_in_the_timeline_and_the_animation(every_kind):
     push, _ = _timeline_axes(every_kind)
-    numbers = {t.get_text(): t.get_color() for t in push.texts}
+    numbers = {}  # event number -> colour of its label; events at one instant share one
+    for t in push.texts:
+        if t.get_gid() == "event-number":
+            a, _, b = t.get_text().partition("\u2013")
+            for j in range(int(a), int(b or a) + 1):
+                numbers[str(j)] = t.get_color() if j == int(b or a) else None
     vlines = {to_rgba(ln.get_color()) for ln in push.lines if ln.get_linestyle() == "--"}
     panels = _panels(every_kind)
     for i, ev in enumerate(every_kind.events):
         want = to_rgba(ev.kind.color)
-        assert to_rgba(numbers[str(i + 1)]) == want, ev.kind  # the timeline's number
+        if numbers[str(i + 1)] is not None:  # the timeline's number (the last of a group)
+            assert to_rgba(numbers[str(i + 1)]) == want, ev.kind
         assert to_rgba(panels.ev_marks[i].get_color()) == want, ev.kind  # the animation's mark
         assert panels.ev_marks[i].get_marker() == ev.kind.marker, ev.kind
         assert to_rgba(panels.ev_lines[i].get_color()) == want, ev.kind
@@ -81,7 +87,12 @@ def test_every_event_kind_has_one_style_in_the_timeline_and_the_animation(every_
 def test_creep_is_orange_in_the_timeline_and_the_animation(creep_run):
     push, slip = _timeline_axes(creep_run)
     creep = [i for i, e in enumerate(creep_run.events) if e.kind == EventKind.CREEP_START]
-    numbers = {t.get_text(): t.get_color() for t in push.texts}
+    numbers = {}  # event number -> colour of its label; events at one instant share one
+    for t in push.texts:
+        if t.get_gid() == "event-number":
+            a, _, b = t.get_text().partition("\u2013")
+            for j in range(int(a), int(b or a) + 1):
+                numbers[str(j)] = t.get_color() if j == int(b or a) else None
     panels = _panels(creep_run)
     for i in creep:
         assert to_rgba(numbers[str(i + 1)]) == ORANGE  # grey before kinds.py
