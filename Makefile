@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 SCENE ?= scenarios/classic_quarter.toml
 
-.PHONY: demo test lint bench figures showcase showcase-figures showcase-map showcase-gif \
+.PHONY: demo test lint docs bench figures showcase showcase-figures showcase-map showcase-gif \
 	showcase-bench clean
 
 $(BIN)/activate:
@@ -20,6 +20,10 @@ $(VENV)/.installed-test: $(VENV)/.installed pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $@
 
+$(VENV)/.installed-docs: $(VENV)/.installed pyproject.toml
+	$(BIN)/python -m pip install --quiet -e '.[docs]'
+	touch $@
+
 demo: $(VENV)/.installed
 	$(BIN)/ctrt-sim run $(SCENE) --out outputs/demo
 
@@ -29,6 +33,13 @@ lint: $(VENV)/.installed-test
 
 test: $(VENV)/.installed-test lint
 	$(BIN)/python -m pytest -q
+
+# The documentation site into docs/_build/html: offline, warnings as errors, nitpicky
+# references; the gallery runs every shipped scene, sweep and design (a few minutes).
+docs: $(VENV)/.installed-docs
+	rm -rf docs/_build docs/generated docs/auto_examples
+	$(BIN)/python -m sphinx -b html -W --keep-going -n -q docs docs/_build/html
+	@echo "docs: open docs/_build/html/index.html"
 
 bench: $(VENV)/.installed
 	$(BIN)/ctrt-sim bench --out outputs/bench
@@ -73,4 +84,5 @@ showcase-bench: $(VENV)/.installed
 	cp outputs/bench/stepping.png $(SHOWCASE)/bench_stepping.png
 
 clean:
-	rm -rf $(VENV) outputs/demo outputs/figures outputs/bench $(SHOWTMP)
+	rm -rf $(VENV) outputs/demo outputs/figures outputs/bench $(SHOWTMP) docs/_build \
+		docs/_generated docs/gallery docs/auto_examples docs/generated

@@ -55,6 +55,13 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
     ------
     InputError
         An argument out of range.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> b = cs.equilibrium_batch([0.3, 0.4, 0.5], [0.05, 0.1, 0.1])  # r_c, T_ext (T0)
+    >>> print(b["mu_c"].round(4))
+    [0.2149 0.4162 0.6793]
     """
     mat, r_m, rtol, rc, T, shape = _inputs(material, r_m, rtol, r_c, T_ext, "T_ext")
     out = solver_for(mat).batch_equilibrium(mat, rc, T, r_m, rtol)
@@ -89,6 +96,13 @@ def release_tension_batch(
     ------
     InputError
         An argument out of range.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> r = cs.release_tension_batch([0.3, 0.4], [0.6, 0.6])  # r_c, mu_s
+    >>> print(r["T_release"].round(4), r["holds"])
+    [0.1934 0.1418] [ True  True]
     """
     mat, r_m, rtol, rc, mu, shape = _inputs(material, r_m, rtol, r_c, mu_s, "mu_s")
     out = solver_for(mat).batch_release(mat, rc, mu, r_m, rtol)
@@ -143,6 +157,15 @@ def fold_family(
     dict of ndarray
         ``r_h, R_h, mu_c, T_ext, valid`` on about ``n`` states ordered by ``r_h``;
         ``valid`` is the model's flag (Hookean: False where ``R' >= 0`` in region 2).
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> f = cs.fold_family(0.4)
+    >>> sorted(f)
+    ['R_h', 'T_ext', 'mu_c', 'r_h', 'valid']
+    >>> round(float(f["T_ext"].min()), 4), round(float(f["T_ext"].max()), 4)  # rest to T_max
+    (0.0, 0.1772)
     """
     from .equilibrium import _common
 

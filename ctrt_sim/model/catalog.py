@@ -57,6 +57,24 @@ def register_material(cls: type[Material]) -> type[Material]:
     InputError
         Not a material class, a bad name or parameter declaration, a name taken by
         another class, or an energy not normalised to ``G = 1``.
+
+    Examples
+    --------
+    A class whose energy is not in units of the shear modulus is refused (the
+    developer guide registers a whole Yeoh material):
+
+    >>> import ctrt_sim as cs
+    >>> class Stiff(cs.InvariantMaterial):
+    ...     name = "doc-stiff"
+    ...     description = "twice the modulus: not normalised"
+    ...     def psi(self, I1, I2):
+    ...         return 1.0 * (I1 - 3.0)
+    ...     def psi_derivs(self, I1, I2):
+    ...         return 1.0, 0.0, 0.0, 0.0, 0.0
+    >>> cs.register_material(Stiff)
+    Traceback (most recent call last):
+    ...
+    ctrt_sim.errors.InputError: doc-stiff: at l1 = l2 = 1, (W_1, W_2, W_11, W_12) = (0, 0, 8, 4)...
     """
     if not (isinstance(cls, type) and issubclass(cls, Material)):
         raise InputError(f"register_material: {cls!r} is not a subclass of ctrt_sim.Material")
@@ -259,6 +277,15 @@ def get_material(material: str | Material = DEFAULT, **params) -> Material:
     ------
     InputError
         An unknown name, a parameter the model does not take, or a value out of range.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> m = cs.get_material("gent(J_m=20)")  # a name, with its parameters as printed
+    >>> print(repr(m), m.J_m)
+    gent(J_m=20) 20.0
+    >>> cs.get_material("mooney-rivlin", C01_over_C10=0.2)
+    mooney-rivlin(C01_over_C10=0.2)
     """
     if isinstance(material, Material):
         if params:

@@ -82,6 +82,12 @@ def T_max(r_c: float, *, material="neo-hookean", r_m: float = 1.2, rtol: float =
         An argument out of range.
     NoEquilibriumError
         The stretch on the coin is beyond the material's limit.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> round(cs.T_max(0.4), 4)  # the largest edge tension a fold at r_c = 0.4 carries (T0)
+    0.1772
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     return _guard(lambda: solver.T_max(mat, r_c, r_m, rtol))
@@ -136,6 +142,16 @@ def equilibrium(
         material's limit.
     SolverError
         A numerical solve failed.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> e = cs.equilibrium(0.5, 0.0, material="hookean")  # r_c, T_ext (T0)
+    >>> print(e)
+    Equilibrium[hookean, r_m=1.2] r_c=0.5 T_ext=0 T0 -> r_h=0.772703 R_h=0.772703 ... [valid]
+    >>> e = cs.equilibrium(0.4, 0.1)  # neo-Hookean, the default
+    >>> print(round(e.r_h, 4), round(e.R_h, 4), round(e.mu_c, 4))
+    0.552 0.8785 0.4162
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     T_ext = number("T_ext", T_ext, 0.0, None, lo_open=False)
@@ -167,6 +183,12 @@ def equilibrium_at_hole(
     ------
     InputError, NoEquilibriumError, SolverError
         As for :func:`equilibrium`.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> round(cs.equilibrium_at_hole(0.5, 0.6, material="hookean").mu_c, 3)  # paper: 0.804
+    0.804
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     r_h = number("r_h", r_h, r_c, r_m)
@@ -203,6 +225,12 @@ def release_tension(
         The state at release is not realizable (Hookean, ``r_c < 1/3``).
     InputError, SolverError
         As for :func:`equilibrium`.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> round(cs.release_tension(0.4, 0.6), 4)  # r_c = 0.4, mu_s = 0.6: in T0
+    0.1418
     """
     return release_state(r_c, mu_s, material=material, r_m=r_m, rtol=rtol).T_ext
 
@@ -228,6 +256,13 @@ def release_state(
         As for :func:`release_tension`.
     material, r_m, rtol
         As for :func:`equilibrium`.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> s = cs.release_state(0.4, 0.6)
+    >>> print(round(s.T_ext, 4), round(s.mu_c, 4))
+    0.1418 0.6
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     mu_s = number("mu_s", mu_s, 0.0, None, lo_open=False)
@@ -250,6 +285,12 @@ def rest_friction(
     -------
     float
         ``mu_c(r_c, T_ext = 0)``; the pocket holds at rest when ``mu_s`` is at least this.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> round(cs.rest_friction(0.4), 4)  # a pocket at r_c = 0.4 holds at rest for mu_s >= this
+    0.3125
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     return _guard(lambda: solver.mu_rest(mat, r_c, r_m, rtol))

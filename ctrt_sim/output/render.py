@@ -213,7 +213,19 @@ def thickness_ticks(h_min: float) -> list[float]:
 
 
 def thickness_label(v: float, pos=None) -> str:
-    """A colour-bar tick: ``0.05`` down to 0.001, ``1e-4`` style below."""
+    """A colour-bar tick: ``0.05`` down to 0.001, ``1e-4`` style below.
+
+    Parameters
+    ----------
+    v : float
+        The tick's thickness ``h/h0``.
+    pos : int, optional
+        The tick's index (matplotlib's formatter argument; unused).
+
+    Returns
+    -------
+    str
+    """
     return f"{v:g}" if v >= 1e-3 else f"1e{int(round(np.log10(v)))}"
 
 

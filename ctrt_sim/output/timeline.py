@@ -91,6 +91,15 @@ def number_groups(d, t_end, width_pt):
     """The event numbers over the push panel: events closer than a number's width share
     one label (``"4-6"``), and labels that would touch go to the next of three rows.
 
+    Parameters
+    ----------
+    d : dict
+        From :func:`timeline_data`.
+    t_end : float
+        The time axis' end (s).
+    width_pt : float
+        The push panel's width (points).
+
     Returns
     -------
     list of tuple
@@ -206,7 +215,19 @@ def outcome_words(d) -> str:
 def slip_top(d, moving) -> float:
     """The top of the slip panel's mu_c axis: it holds every sliding state up to 97 % of
     the way along ``r_c`` (mu_c grows without bound as the fold vanishes at the end),
-    and the friction lines."""
+    and the friction lines.
+
+    Parameters
+    ----------
+    d : dict
+        From :func:`timeline_data`.
+    moving : ndarray of bool
+        The rows where the rubber slides (slip or creep) with a finite ``mu_c``.
+
+    Returns
+    -------
+    float
+    """
     r, mu = d["r_c"][moving], d["mu_c"][moving]
     lo, hi = float(r.min()), float(r.max())
     body = mu[r <= lo + 0.97 * (hi - lo)] if hi > lo else mu

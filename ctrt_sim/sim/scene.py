@@ -152,6 +152,13 @@ def load_scene(path) -> Scene:
     SceneError
         One line naming the file, every key at fault and what is allowed; for a
         name that is neither a file nor a shipped scene, the closest shipped names.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> sc = cs.load_scene("classic_quarter")  # a shipped scene by name, from any folder
+    >>> print(sc.name, sc.r_c, sc.mu_s, sc.mu_k)
+    classic quarter push 0.4 0.6 0.45
     """
     path = resolve(path, "scene")
     raw = read_toml(path)
@@ -304,6 +311,17 @@ def scene_from_dict(raw: dict, source: str = "<scene>") -> Scene:
     ------
     SceneError
         Every problem at once, one line.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> sc = cs.scene_from_dict({
+    ...     "sheet": {"r_c": 0.4},
+    ...     "friction": {"static": 0.6, "kinetic": 0.45},
+    ...     "push": {"dt": 0.01, "steps": [{"ramp_to": 0.16, "duration": 1.6}]},
+    ... })
+    >>> print(sc.name, repr(sc.material), sc.r_m)
+    <scene> neo-hookean 1.2
     """
     if not isinstance(raw, dict):
         raise SceneError(f"{source}: a scene must be a TOML document of tables", source=source)

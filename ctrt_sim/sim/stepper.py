@@ -445,5 +445,14 @@ def simulate(scene: Scene, n_sub: int = N_SUB) -> Result:
         Events, time series and summary. A run that cannot go on stops there and
         says why (``stop_reason`` ``"error"`` or ``"not realizable"``, ``error`` the
         message, the rows up to that point kept); nothing is raised.
+
+    Examples
+    --------
+    >>> import ctrt_sim as cs
+    >>> res = cs.simulate(cs.load_scene("classic_quarter"))
+    >>> res.ejected, [e.kind.value for e in res.events]
+    (True, ['slip_start', 'ejection'])
+    >>> round(res.events[0].T_ext, 4)  # the release tension (T0)
+    0.1418
     """
     return Stepper(scene, n_sub).run()
