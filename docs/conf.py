@@ -22,7 +22,6 @@ release = version = ctrt_sim.__version__
 extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
-    "sphinx.ext.mathjax",
     "sphinx.ext.intersphinx",
     "numpydoc",
     "myst_parser",
@@ -37,7 +36,7 @@ exclude_patterns = [
     "examples/README.txt",
     "sg_execution_times.rst",
 ]
-myst_enable_extensions = ["dollarmath", "colon_fence", "deflist"]
+myst_enable_extensions = ["colon_fence", "deflist"]  # no math: MathJax needs the network
 myst_heading_anchors = 3
 
 # offline: intersphinx would fetch inventories from the network; no mappings are used

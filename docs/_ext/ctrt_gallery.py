@@ -30,8 +30,19 @@ def shipped() -> list[tuple[str, str, str]]:
     for line in p.stdout.splitlines():
         m = LINE.match(line)
         if m and m.group(1) in stems:
-            out.append(m.groups())
+            name, kind, words = m.groups()
+            out.append((name, "design" if _is_design(name) else kind, words))
     return out
+
+
+def _is_design(name: str) -> bool:
+    """A file with a ``[design]`` table is a design, whatever an older CLI calls it."""
+    import tomllib
+
+    from ctrt_sim._resources import scenario_path
+
+    with open(scenario_path(name), "rb") as fh:
+        return "design" in tomllib.load(fh)
 
 
 def _has_design() -> bool:
