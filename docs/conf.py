@@ -32,7 +32,6 @@ source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 exclude_patterns = [
     "_build",
     "_generated",
-    "README_short.md",
     "examples/README.txt",
     "sg_execution_times.rst",
 ]

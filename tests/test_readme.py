@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-README = ROOT / "docs" / "README_short.md"  # the one file this test reads
+README = ROOT / "README.md"  # the one file this test reads
 BLOCK = re.compile(r"^```python\n(.*?)^```", re.S | re.M)
 
 
