@@ -213,9 +213,12 @@ def _cmd_sweep(args) -> int:
         print(grid_line(res, "on Dask" if args.executor == "dask" else "locally"))
     if res.map_seconds:
         workers = getattr(res, "map_workers", 1) or 1
+        where = f"{workers} worker{'s' if workers > 1 else ''}"
+        if getattr(res, "map_executor", "local") == "dask":
+            where = f"Dask ({workers} worker thread{'s' if workers > 1 else ''})"
         print(
             f"map: {len(sweep.map.r_c)} x {len(sweep.map.mu_s)} points per material in "
-            f"{res.map_wall_s:.2f} s on {workers} worker{'s' if workers > 1 else ''} ("
+            f"{res.map_wall_s:.2f} s on {where} ("
             + ", ".join(f"{m} {s:.2f} s" for m, s in res.map_seconds.items())
             + " of solver time)"
         )

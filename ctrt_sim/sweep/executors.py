@@ -3,6 +3,11 @@
 ``local`` runs the points on a ``ProcessPoolExecutor`` (one process per core by
 default) and isolates a point that kills its worker; ``dask`` runs them on a
 ``dask.distributed`` cluster, about two points per worker thread in flight.
+:func:`run_dask_calls` runs other work (the map's chunks, a design's blocks) there.
+
+A lost worker's tasks are run again by the Dask scheduler on another worker (up to
+its ``allowed-failures``, 3 by default); a task that raises is retried
+:data:`DASK_RETRIES` times before it counts as failed.
 """
 
 from __future__ import annotations
@@ -12,6 +17,8 @@ from collections import deque
 from .._version import __version__
 from ..errors import CtrtError
 from .spec import RESULT_COLUMNS
+
+DASK_RETRIES = 2  # a task that raises is run again this many times before it fails
 
 
 def _worker_init():
@@ -176,7 +183,62 @@ def check_workers(client, address) -> list[str]:
     ]
 
 
-def run_dask(tasks, client, limit, run, record):
+def cluster_threads(client) -> int:
+    """The worker threads of the cluster ``client`` is connected to (at least 1)."""
+    return sum(client.nthreads().values()) or 1
+
+
+def failure_text(err: BaseException) -> str:
+    """One line for a task that failed on the cluster (a lost worker said so plainly)."""
+    kind = type(err).__name__
+    if kind == "KilledWorker":
+        return "its worker process died each time it ran it (KilledWorker)"
+    return f"{kind}: {' '.join(str(err).split())}"
+
+
+def run_dask_calls(client, calls, done, *, retries: int = DASK_RETRIES):
+    """Run every call on the cluster at once and hand each result over as it arrives;
+    stop at the first call that fails for good (the rest are cancelled).
+
+    Parameters
+    ----------
+    client : distributed.Client
+        The cluster.
+    calls : list of tuple
+        ``(key, function, args)``; ``function(*args)`` runs on a worker.
+    done : callable
+        ``done(key, result)`` for each finished call, in the order they finish.
+    retries : int
+        Times a call that raises is run again.
+
+    Returns
+    -------
+    tuple or None
+        ``(key, one-line reason)`` of the first call that failed, or None when all ran.
+    """
+    from distributed import as_completed
+
+    futs = {}
+    for key, fn, args in calls:
+        f = client.submit(fn, *args, retries=retries, pure=False)
+        futs[f.key] = (key, f)
+    try:
+        for f in as_completed([f for _, f in futs.values()], loop=client.loop):
+            key = futs.pop(f.key)[0]
+            try:
+                value = f.result()
+            except Exception as e:  # failed for good: retried, or its worker kept dying
+                return key, failure_text(e)
+            finally:
+                f.release()
+            done(key, value)
+        return None
+    finally:
+        for _, f in futs.values():  # a failure or Ctrl-C: drop what is still queued
+            f.cancel()
+
+
+def run_dask(tasks, client, limit, run, record, retries: int = 0):
     """Run ``tasks`` on a Dask cluster, keeping about two points per worker thread queued.
 
     Parameters
@@ -189,6 +251,8 @@ def run_dask(tasks, client, limit, run, record):
         The most points in flight.
     run, record : callable
         As for :func:`run_local`.
+    retries : int
+        Times a point whose ``run`` raises is run again.
     """
     from distributed import as_completed
 
@@ -197,12 +261,12 @@ def run_dask(tasks, client, limit, run, record):
     meta = {}  # future key -> (point key, future)
 
     def window():
-        n = sum(client.nthreads().values()) or 1
+        n = cluster_threads(client)
         return min(limit, 2 * n) if limit else 2 * n
 
     def submit():
         key, scene, source = pending.popleft()
-        f = client.submit(run, scene, source, pure=False)
+        f = client.submit(run, scene, source, pure=False, retries=retries)
         meta[f.key] = (key, f)
         ac.add(f)
 

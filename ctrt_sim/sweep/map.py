@@ -70,6 +70,7 @@ class MapResult:
     marks: dict[str, dict] = field(default_factory=dict)  # values at spec.mark
     wall_s: float = 0.0
     workers: int = 1
+    executor: str = "local"  # or "dask": where the cells were solved
     csv_rows: dict[str, str] = field(default_factory=dict)  # map.csv rows formatted by a pool
 
 
@@ -196,11 +197,119 @@ def _solve_parallel(spec: MapSpec, workers: int) -> dict:
             for i, (model, params) in enumerate(spec.materials)
             for k, cols in enumerate(chunks)
         }
-        for i, (model, params) in enumerate(spec.materials):
-            parts = [futs[(i, k)].result() for k in range(len(chunks))]
-            data, texts = (_merge([p[m] for p in parts], chunks, n) for m in (0, 1))
-            label = repr(get_material(model, **params))
-            out[i] = (data, sum(p[2] for p in parts), _csv_rows(label, data, texts))
+        for i in range(len(spec.materials)):
+            out[i] = _join(spec, i, [futs[(i, k)].result() for k in range(len(chunks))], chunks)
+    return out
+
+
+class MapChunkError(CtrtError):
+    """A chunk of the map (one material's ``r_c`` columns) was not solved: it failed on
+    the cluster, or its cells are missing. ``material`` (its label), ``r_c`` (first and
+    last value) and ``columns`` (first and last index) name it."""
+
+    def __init__(self, message, *, material, r_c, columns):
+        super().__init__(message, key="map")
+        self.material, self.r_c, self.columns = material, r_c, columns
+
+
+def _chunk_error(spec, i, cols, why) -> MapChunkError:
+    """The error naming the chunk of material ``i`` with the columns ``cols`` (indices)."""
+    label = material_label(*spec.materials[i])
+    lo, hi = min(cols), max(cols)
+    rc = (spec.r_c[lo], spec.r_c[hi])
+    return MapChunkError(
+        f"map: the chunk {label}, r_c {rc[0]:.6g} to {rc[1]:.6g} (columns {lo}-{hi} of "
+        f"{len(spec.r_c)}) {why}; no map.csv written",
+        material=label,
+        r_c=rc,
+        columns=(lo, hi),
+    )
+
+
+def _join(spec, i, parts, chunks):
+    """Material ``i``'s ``(data, seconds, csv rows)`` from its solved column sets
+    ``parts`` (results of :func:`_columns` for the column index lists ``chunks``).
+
+    Raises :class:`MapChunkError` when a cell is left without an outcome (a chunk
+    missing or short): a map is whole or not written, never a hole of NaNs."""
+    n = len(spec.r_c)
+    if not parts:
+        raise _chunk_error(spec, i, range(n), "has cells without a result")
+    data, texts = (_merge([p[m] for p in parts], chunks, n) for m in (0, 1))
+    bad = ~np.isin(data["outcome"], OUTCOMES).all(axis=0)
+    if bad.any():
+        cols = np.flatnonzero(bad)
+        run = cols[: 1 + int(np.argmax(np.append(np.diff(cols) != 1, True)))]
+        raise _chunk_error(spec, i, run.tolist(), "has cells without a result")
+    label = material_label(*spec.materials[i])
+    return data, sum(p[2] for p in parts), _csv_rows(label, data, texts)
+
+
+DASK_CHUNK_POINTS = 20_000  # map points per task on Dask (about a second of solving)
+
+
+def dask_chunks(spec: MapSpec, threads: int) -> list[tuple[int, list[int]]]:
+    """The map's tasks on Dask: ``(material index, r_c column indices)``, contiguous
+    blocks of whole columns of about :data:`DASK_CHUNK_POINTS` points, and at least two
+    blocks per worker thread and material while columns last.
+
+    Parameters
+    ----------
+    spec : MapSpec
+        The map.
+    threads : int
+        The cluster's worker threads.
+
+    Returns
+    -------
+    list of tuple
+    """
+    n, n_mu = len(spec.r_c), max(len(spec.mu_s), 1)
+    width = max(1, min(DASK_CHUNK_POINTS // n_mu, math.ceil(n / (2 * max(threads, 1)))))
+    return [
+        (i, list(range(j, min(j + width, n))))
+        for i in range(len(spec.materials))
+        for j in range(0, n, width)
+    ]
+
+
+def _solve_dask(spec: MapSpec, client, solve) -> dict:
+    """As :func:`_solve_parallel`, the chunks of :func:`dask_chunks` solved by the workers
+    of ``client`` (each ``solve(model, params, cols, spec)``, by default
+    :func:`_columns`), with a progress bar; a material's rows are joined here as soon as
+    its last chunk is in. Raises :class:`MapChunkError` for a chunk that failed for good."""
+    from .. import _progress
+    from .executors import cluster_threads, run_dask_calls
+
+    chunks = dask_chunks(spec, cluster_threads(client))
+    want = {i: [c for m, c in chunks if m == i] for i in range(len(spec.materials))}
+    got: dict[int, dict] = {i: {} for i in want}
+    out = {}
+    bar = _progress.bar("map", len(spec.r_c) * len(spec.mu_s) * len(want), "points")
+
+    def done(key, value):
+        i, k = key
+        got[i][k] = value
+        bar.update(value[0]["r_c"].size)
+        if len(got[i]) == len(want[i]):  # the material is whole: its rows, and free the parts
+            out[i] = _join(spec, i, [got[i][j] for j in range(len(want[i]))], want[i])
+            got[i].clear()
+
+    calls = [
+        ((i, k), solve, (*spec.materials[i], cols, spec))
+        for i in want
+        for k, cols in enumerate(want[i])
+    ]
+    try:
+        failed = run_dask_calls(client, calls, done)
+    finally:
+        bar.close()
+    if failed is not None:
+        (i, k), why = failed
+        raise _chunk_error(spec, i, want[i][k], f"failed on the cluster: {why}")
+    for i in want:
+        if i not in out:
+            raise _chunk_error(spec, i, want[i][0], "never came back from the cluster")
     return out
 
 
@@ -226,7 +335,7 @@ def _with_units(d, spec):
     return d
 
 
-def compute_map(spec: MapSpec, workers: int | None = None) -> MapResult:
+def compute_map(spec: MapSpec, workers: int | None = None, *, client=None, solve=None) -> MapResult:
     """Solve the map for every material of ``spec``.
 
     Parameters
@@ -238,19 +347,38 @@ def compute_map(spec: MapSpec, workers: int | None = None) -> MapResult:
         the materials' ``r_c`` columns are shared out on a process pool (results are
         identical to a serial run), and so is formatting their map.csv rows; otherwise
         everything runs here.
+    client : distributed.Client, optional
+        Solve every chunk of the map (:func:`dask_chunks`) on this Dask cluster instead
+        (``workers`` is then ignored); the results are identical to a local run.
+    solve : callable, optional
+        The task run for a chunk on the cluster, ``solve(model, params, cols, spec)``
+        (default: the map's own; another one is for tests).
 
     Returns
     -------
     MapResult
         ``seconds`` holds each material's compute time (summed over its workers),
-        ``wall_s`` the time of the whole map.
+        ``wall_s`` the time of the whole map, ``workers`` the processes (or cluster
+        threads) it ran on.
+
+    Raises
+    ------
+    MapChunkError
+        On Dask: a chunk failed for good (retried, or its worker kept dying), or cells
+        are missing; the message names the material and the ``r_c`` range.
     """
     t0 = time.perf_counter()
     res = MapResult(spec, [])
     n_points = len(spec.r_c) * len(spec.mu_s) * len(spec.materials)
     parallel = workers is not None and workers > 1 and n_points >= PARALLEL_MIN_POINTS
-    solved = _solve_parallel(spec, workers) if parallel else {}
-    res.workers = workers if parallel else 1
+    if client is not None:
+        from .executors import cluster_threads
+
+        res.workers, res.executor = cluster_threads(client), "dask"
+        solved = _solve_dask(spec, client, solve or _columns)
+    else:
+        solved = _solve_parallel(spec, workers) if parallel else {}
+        res.workers = workers if parallel else 1
     for i, (model, params) in enumerate(spec.materials):
         mat = get_material(model, **params)
         label = repr(mat)

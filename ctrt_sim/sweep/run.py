@@ -56,6 +56,7 @@ class SweepRun:
     map_seconds: dict = field(default_factory=dict)
     map_wall_s: float = 0.0
     map_workers: int = 1
+    map_executor: str = "local"
     warnings: list = field(default_factory=list)
 
 
@@ -200,6 +201,20 @@ def _run(sweep, out, res, executor, workers, address, client, plots, run):
         table = Table(out / SWEEP_CSV, sweep.keys)
         table.read()  # a CSV of another sweep stops here, before anything is written
         pl = reuse.plan(sweep, table)
+    # one connection for the grid and the map, made before any file is touched
+    own = executor == "dask" and client is None and (bool(pl and pl.todo) or sweep.map is not None)
+    if own:
+        client = executors.dask_client(address)
+    try:
+        if own:
+            res.warnings += executors.check_workers(client, address)
+        _run_files(sweep, out, res, table, pl, executor, workers, client, plots, run)
+    finally:
+        if own:
+            client.close()
+
+
+def _run_files(sweep, out, res, table, pl, executor, workers, client, plots, run):
     for name, mine in (
         (SUMMARY_JSON, True),
         (SWEEP_PNG, bool(sweep.keys)),
@@ -209,7 +224,7 @@ def _run(sweep, out, res, executor, workers, address, client, plots, run):
         if mine:  # nothing of an earlier run survives to look like this one's
             (out / name).unlink(missing_ok=True)
     if sweep.keys:
-        _run_grid(sweep, res, table, pl, executor, workers, address, client, run)
+        _run_grid(sweep, res, table, pl, executor, workers, client, run)
         if plots:
             from .plot import plot_sweep  # matplotlib only when plotting
 
@@ -221,18 +236,19 @@ def _run(sweep, out, res, executor, workers, address, client, plots, run):
         from .map_plot import plot_map
 
         res.stage = "map"
-        # the map shares its r_c columns among local processes, like the grid's points (on
-        # Dask too it runs here: one map is seconds of work, not worth shipping out)
+        # locally the map shares its r_c columns among processes, like the grid's points;
+        # on Dask its chunks of columns go to the cluster's workers
         local = workers or os.cpu_count() or 1
-        m = compute_map(sweep.map, workers=local if executor == "local" else 1)
+        on_dask = client if executor == "dask" else None
+        m = compute_map(sweep.map, workers=local, client=on_dask)
         res.map_seconds = dict(m.seconds)
-        res.map_wall_s, res.map_workers = m.wall_s, m.workers
+        res.map_wall_s, res.map_workers, res.map_executor = m.wall_s, m.workers, m.executor
         res.written.append(atomic_write(out / MAP_CSV, lambda p: write_map_csv(m, p)))
         res.written.append(atomic_write(out / MAP_PNG, lambda p: plot_map(m, p)))
     res.stage = "done"
 
 
-def _run_grid(sweep, res, table, pl, executor, workers, address, client, run):
+def _run_grid(sweep, res, table, pl, executor, workers, client, run):
     """The grid points not reused from ``sweep.csv``, each appended as it finishes."""
     res.n_points, res.reused, res.why = len(pl.keys), pl.reused, pl.why
     res.set_aside, res.damaged = pl.set_aside, table.damaged
@@ -242,9 +258,6 @@ def _run_grid(sweep, res, table, pl, executor, workers, address, client, run):
         res.written.append(res.stale)
     res.stage = "grid"  # from here sweep.csv holds only rows of this grid's inputs
     todo = pl.todo
-    own_client = bool(todo) and executor == "dask" and client is None
-    if own_client:
-        client = executors.dask_client(address)
     bar = _progress.bar(sweep.name, len(todo), "points")
     failed = [0]
 
@@ -256,8 +269,6 @@ def _run_grid(sweep, res, table, pl, executor, workers, address, client, run):
 
     try:
         if todo and executor == "dask":
-            if own_client:
-                res.warnings += executors.check_workers(client, address)
             table.open()
             executors.run_dask(todo, client, workers, run, record)
         elif todo:
@@ -266,8 +277,6 @@ def _run_grid(sweep, res, table, pl, executor, workers, address, client, run):
     finally:
         bar.close()
         table.close()
-        if own_client:
-            client.close()
     table.rewrite(pl.keys)
     res.rows = {k: table.rows[k] for k in pl.keys}
     res.written.append(table.path)
@@ -318,5 +327,6 @@ def _summary(res: SweepRun, rows: dict) -> dict:
         "map_seconds": res.map_seconds,
         "map_wall_s": res.map_wall_s,
         "map_workers": res.map_workers,
+        "map_executor": res.map_executor,
         "wall_time_s": res.wall_s,
     }
