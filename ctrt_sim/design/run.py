@@ -124,7 +124,9 @@ def _check_args(workers, executor):
 
 
 def _run_tasks(d, parts, executor, workers, address, client, warnings):
-    """Every block's entries, by block index."""
+    """Every block's entries, by block index: on a local pool of ``workers`` processes,
+    or on Dask (at most ``workers`` blocks in flight, or two per worker thread; a block
+    that raises is retried, a lost worker's block is run again by the scheduler)."""
     got: dict[int, dict] = {}
     tasks = [(b, {"inputs": d.inputs(), "block": idx}, str(d.path)) for b, idx in enumerate(parts)]
     from ..sweep import executors
@@ -135,15 +137,24 @@ def _run_tasks(d, parts, executor, workers, address, client, warnings):
         try:
             if own:
                 warnings += executors.check_workers(client, address)
-            executors.run_dask(tasks, client, workers, run_block, got.__setitem__)
+            executors.run_dask(
+                tasks, client, workers, run_block, got.__setitem__, executors.DASK_RETRIES
+            )
         finally:
             if own:
                 client.close()
     else:
-        executors.run_local(tasks, min(workers, len(tasks)), run_block, got.__setitem__)
-    for b in range(len(parts)):
+        n = workers or os.cpu_count() or 1
+        executors.run_local(tasks, min(n, len(tasks)), run_block, got.__setitem__)
+    for b, idx in enumerate(parts):
         if got.get(b, {}).get("status") != "ok":
-            raise CtrtError(f"{d.path}: a block of stretches failed: {got.get(b, {}).get('error')}")
+            rc = [f"{d.r_c[i]:.6g}" for i in idx]
+            rc = ", ".join(rc) if len(rc) <= 4 else ", ".join(rc[:3]) + f", ..., {rc[-1]}"
+            raise CtrtError(
+                f"{d.path}: the block of {len(idx)} stretches r_c = {rc} failed "
+                f"{'on the cluster' if executor == 'dask' else 'locally'}: "
+                f"{got.get(b, {}).get('error') or 'no result came back'}"
+            )
     return got
 
 
@@ -195,9 +206,7 @@ def design(
             for i, row in zip(idx, solve_block(d, idx, smp), strict=True):
                 rows[i] = row
     else:
-        got = _run_tasks(
-            d, parts, executor, workers or os.cpu_count() or 1, address, client, warnings
-        )
+        got = _run_tasks(d, parts, executor, workers, address, client, warnings)
         n_workers = workers or 1
         for b, idx in enumerate(parts):
             for i, row in zip(idx, got[b]["rows"], strict=True):
