@@ -245,7 +245,11 @@ def _join(spec, i, parts, chunks):
     return data, sum(p[2] for p in parts), _csv_rows(label, data, texts)
 
 
-DASK_CHUNK_POINTS = 20_000  # map points per task on Dask (about a second of solving)
+# map points per task on Dask (under a second of solving), kept below 16,384 so that the
+# solver's arrays stay under 128 KiB: Dask's nanny starts workers with
+# MALLOC_TRIM_THRESHOLD_ set, which fixes glibc's mmap threshold there, and every larger
+# array is then mapped and unmapped afresh (measured: 20,000-point tasks 2-4x slower)
+DASK_CHUNK_POINTS = 12_000
 
 
 def dask_chunks(spec: MapSpec, threads: int) -> list[tuple[int, list[int]]]:
