@@ -88,6 +88,19 @@ def test_a_missing_chunk_is_a_typed_error_naming_it():
     assert mapmod._join(spec, 0, whole, [[0, 1], [2, 3]])[2].count("\r\n") == 8
 
 
+def test_a_map_on_dask_without_an_address_is_one_line_and_touches_nothing(
+    tmp_path, sweep_file, capsys
+):
+    pytest.importorskip("distributed")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "map.csv").write_text("an earlier map\n")
+    code = cli_main(["sweep", str(sweep_file), "--out", str(out), "--executor", "dask"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "\n" not in err and "--address" in err
+    assert (out / "map.csv").read_text() == "an earlier map\n"  # not solved locally instead
+
+
 # ----------------------------------------------------------------------------- on a cluster
 
 
