@@ -70,7 +70,7 @@ def goal_commands(repeats: int, quick: bool) -> list[dict]:
         Interleaved repeats of the short commands (the figure set and the large map run
         fewer: they take tens of seconds each).
     quick : bool
-        Skip the 1000 x 1000 map.
+        Skip the 1000 x 1000 map, and scale a 150 x 150 map instead of 300 x 300.
 
     Returns
     -------
@@ -96,15 +96,16 @@ def goal_commands(repeats: int, quick: bool) -> list[dict]:
             _row("8 figures", "ctrt-sim figures, process", f, "s"),
             _row("8 figures", "figures / baseline", _ratios(f, b[: len(f)]), "x", FIGURES_TARGET),
         ]
-        rows += _scaling(tmp, heavy)
+        rows += _scaling(tmp, heavy, 150 if quick else 300)
         if not quick:
             rows += _big_map(tmp)
     return rows
 
 
-def _scaling(tmp: Path, repeats: int) -> list[dict]:
-    """Goal 9: ``ctrt-sim sweep`` on the 300 x 300 x 4 map, ``--workers 1`` and ``2``."""
-    spec = map_sweep_file(tmp, 300)
+def _scaling(tmp: Path, repeats: int, n: int = 300) -> list[dict]:
+    """Goal 9: ``ctrt-sim sweep`` on the ``n x n x 4`` map (the goal: 300; ``--quick``
+    150), ``--workers 1`` and ``2``."""
+    spec = map_sweep_file(tmp, n)
     runs = {1: [], 2: []}
     for _ in range(repeats):
         for w in (1, 2):
@@ -115,8 +116,8 @@ def _scaling(tmp: Path, repeats: int) -> list[dict]:
                 )
             )
     return [
-        _row("9 map scaling", "300 x 300 x 4 map, --workers 1, process", runs[1], "s"),
-        _row("9 map scaling", "300 x 300 x 4 map, --workers 2, process", runs[2], "s"),
+        _row("9 map scaling", f"{n} x {n} x 4 map, --workers 1, process", runs[1], "s"),
+        _row("9 map scaling", f"{n} x {n} x 4 map, --workers 2, process", runs[2], "s"),
         _row(
             "9 map scaling",
             "1 worker / 2 workers (speedup)",

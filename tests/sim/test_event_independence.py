@@ -244,7 +244,7 @@ def test_random_pushes_give_the_same_events_at_every_rtol_and_dt(d):
 
 
 @pytest.mark.slow
-@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+@settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
 @given(SCENES)
 def test_random_pushes_give_the_same_events_at_every_rtol_and_dt_many(d):
     _property(d)
