@@ -307,7 +307,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("materials", help="the materials, their parameters and limits").set_defaults(
         func=_cmd_materials
     )
-    sub.add_parser("scenes", help="the shipped scenes, sweeps and designs").set_defaults(func=_cmd_scenes)
+    sub.add_parser("scenes", help="the shipped scenes, sweeps and designs").set_defaults(
+        func=_cmd_scenes
+    )
     f = sub.add_parser("figures", help="reproduce the paper's figures (and more) as PNG")
     f.add_argument("--out", default="outputs/figures", help="default outputs/figures")
     f.set_defaults(func=_cmd_figures)
