@@ -1,13 +1,13 @@
 """Where is the release a runaway? The sign of ``d mu_c / d r_c`` at fixed ``T_ext``.
 
-The paper (Sect. 2.1.2) argues the loss of stability is subcritical: once the
-rubber slips, ``r_c`` grows and the pocket needs even more friction, so the slip
-feeds itself. That holds where ``mu_c`` rises with ``r_c`` at the frozen edge
-tension. Where it falls (strain-stiffening sheets at strong stretch) a slip
-lowers the friction the pocket needs: the rubber re-sticks, or with
-``mu_k = mu_s`` creeps while the push rises. This figure maps the two regions
-over ``(r_c, T_ext)`` for each material, with the release tensions of two
-friction coefficients (where slip starts in practice) and the trick's range.
+The paper (Sect. 2.1.2) argues a slip feeds itself: ``r_c`` grows and the pocket needs
+more friction. That holds where ``mu_c`` rises with ``r_c`` at the frozen edge tension.
+Where it falls (strain-stiffening sheets at strong stretch) the slip re-sticks, or with
+``mu_k = mu_s`` creeps, unless ``mu_k`` is already below the least ``mu_c`` ahead (up to
+where the fold vanishes; the simulator's rule): then it runs away at once. The boundary
+``r_b(T)`` (``d mu_c/d r_c = 0``) is a root at tension levels, a grid only brackets it;
+the Hookean folds that are not realizable (``R' >= 0``, Sect. 2.1.3) are bounded by a
+bisection on the model's validity flag. Lengths in coin radii, tensions in T0.
 """
 
 from __future__ import annotations
@@ -15,161 +15,474 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import R_M_DEFAULT
+from ..errors import CtrtError, SolverError
+from ..model._roots import brent
 from ..model.batch import equilibrium_batch, release_tension_batch
 from ..model.catalog import get_material, label, shipped
+from ..model.equilibrium import equilibrium
 from ..output._mpl import caption, figure
 
 RELEASE_MU = (0.6, 1.1)  # 1.1: latex on aluminium (paper ref. 16)
 TRICK_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
 T_TOP = 0.4  # T_ext axis (T0)
+T_TALL = 0.8  # T_ext axis of a panel with folds that are not realizable (they lie near T_max)
+DT = 0.02  # spacing of the tension levels where the boundary is solved (T0)
+H = 5e-4  # central-difference step of the slope d mu_c/d r_c (coin radii)
+RTOL = 1e-8  # solver tolerance of those solves (their noise in the slope: ~2e-5)
+NARROW = 0.1  # half-width of the first bracket round a root (fraction of a grid cell)
+XTOL = 1e-6  # resolution of a root in r_c (coin radii)
+NEAR = 1e-3  # "near T_max": T_ext = (1 - NEAR) T_max
+PROBE_RTOL = 1e-5  # tolerance of the states that only probe the validity flag
+PROBES = 8  # points closing in on the fold's end, where a falling interval meets it
+BISECT = 40  # bisection steps of a validity boundary (resolution: bracket / 2^40)
+RED, BLUE, LINE = "#fc9272", "#9ecae1", "#08306b"
 TMAX_LABEL = r"$T_{max}(r_c)$: no fold above it (grey)"
+UNREAL_LABEL = "Hookean fold not realizable ($R' \\geq 0$)"
 
 
 def _release_label(mu):
     return rf"release tension, $\mu_s$ = {mu:g}"
 
 
-def slope_map(model, params, r_c, s, r_m=R_M_DEFAULT):
-    """``mu_c`` and ``d mu_c/d r_c`` (at fixed ``T_ext``) over the fold's whole domain.
-
-    The grid is ``r_c`` (columns) by ``s = T_ext / T_max(r_c)`` (rows), so it fills the
-    region ``0 <= T_ext < T_max`` exactly; all states are solved in one batch. The
-    slope at fixed ``T_ext`` is ``d mu/d r_c - (d mu/d s) (s T_max'/T_max)``.
-
-    Returns ``dict(T, mu_c, slope, T_max)`` (``T`` the grid's tensions), ``nan`` where
-    a state is not realizable or beyond the material's limit.
+def mu_slope(mat, r_c: float, T: float, r_m: float = R_M_DEFAULT) -> float:
+    """``d mu_c/d r_c`` at fixed ``T_ext`` by a central difference of two scalar solves.
 
     Parameters
     ----------
-    model : str
-        A catalogue name.
-    params : dict
-        Its parameters.
-    r_c : ndarray
-        Material radii (columns).
-    s : ndarray
-        ``T_ext / T_max`` in ``[0, 1)`` (rows).
+    mat : Material
+        The sheet.
+    r_c, T, r_m : float
+        The state: material radius, edge tension (T0), held edge.
+
+    Returns
+    -------
+    float
+        The slope, per coin radius.
+    """
+
+    def mu(r):
+        return equilibrium(r, T, material=mat, r_m=r_m, rtol=RTOL).mu_c
+
+    return (mu(r_c + H) - mu(r_c - H)) / (2 * H)
+
+
+def boundary_root(mat, T: float, lo: float, hi: float, r_m: float = R_M_DEFAULT) -> float:
+    """``r_c`` in ``[lo, hi]`` where ``d mu_c/d r_c = 0`` at ``T_ext = T`` (Brent).
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet.
+    T, lo, hi, r_m : float
+        The edge tension (T0), a bracket in ``r_c`` where the slope changes sign, the
+        held edge.
+
+    Returns
+    -------
+    float
+        The boundary ``r_b(T)`` (coin radii), to :data:`XTOL`.
+
+    Raises
+    ------
+    SolverError
+        The slope does not change sign over the bracket.
+    """
+    return brent(
+        lambda r: mu_slope(mat, r, T, r_m), lo, hi, xtol=XTOL, what=f"r_b at T_ext = {T:g}"
+    )
+
+
+def slope_map(model, params, r_c, T, r_m=R_M_DEFAULT, tmax=None):
+    """``mu_c`` and ``d mu_c/d r_c`` at fixed ``T_ext`` on a grid of ``r_c`` by tension levels.
+
+    All states with ``T_ext < T_max(r_c)`` are solved in one batch; the slope is the
+    grid's (``numpy.gradient`` along ``r_c``) and serves to bracket the boundary.
+
+    Parameters
+    ----------
+    model, params : str, dict
+        A catalogue name and its parameters.
+    r_c, T : ndarray
+        Material radii (columns, coin radii) and tension levels (rows, T0).
     r_m : float
         The held edge.
+    tmax : ndarray, optional
+        ``T_max`` on ``r_c``, when known.
+
+    Returns
+    -------
+    dict
+        ``T, mu_c, slope, valid, T_max``: ``T`` the grid's tensions, ``mu_c`` and
+        ``slope`` ``nan`` where no realizable fold exists, ``valid`` False there,
+        ``T_max`` per column (``nan`` beyond the material's limit).
     """
     mat = get_material(model, **params)
+    tmax = _t_max(mat, r_c, r_m) if tmax is None else tmax
+    R, TT = np.meshgrid(r_c, T)
+    live = TT < tmax[None, :]  # False where T_max is nan
+    mu = np.full(R.shape, np.nan)
+    valid = np.zeros(R.shape, bool)
+    if live.any():
+        d = equilibrium_batch(R[live], TT[live], material=mat, r_m=r_m)
+        mu[live] = np.where(d["valid"], d["mu_c"], np.nan)
+        valid[live] = d["valid"]
+    with np.errstate(invalid="ignore"):
+        slope = np.gradient(mu, r_c, axis=1)
+    return dict(T=TT, mu_c=mu, slope=slope, valid=valid, T_max=tmax)
+
+
+def _t_max(mat, r_c, r_m):
+    """``T_max`` per ``r_c`` (``nan`` beyond the material's limit)."""
     tmax = np.full(len(r_c), np.nan)
     ok = mat.top_within_limit(r_c)
     if ok.any():
         tmax[ok] = equilibrium_batch(r_c[ok], 0.0, material=mat, r_m=r_m)["T_max"]
-    R, S = np.meshgrid(r_c, s)
-    T = S * tmax[None, :]
-    mu = np.full(R.shape, np.nan)
-    live = np.isfinite(T)
-    if live.any():
-        d = equilibrium_batch(R[live], T[live], material=mat, r_m=r_m)
-        mu[live] = np.where(d["valid"], d["mu_c"], np.nan)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        dmu_dr = np.gradient(mu, r_c, axis=1)
-        dmu_ds = np.gradient(mu, s, axis=0)
-        dlog_tmax = np.gradient(np.log(tmax), r_c)
-        slope = dmu_dr - dmu_ds * S * dlog_tmax[None, :]
-    return dict(T=T, mu_c=mu, slope=slope, T_max=tmax)
+    return tmax
 
 
-def runaway_data(n_r: int = 72, n_s: int = 36, r_m: float = R_M_DEFAULT) -> dict:
-    """The data of the runaway figure for the four materials.
+def _valid(mat, r_c, T, r_m, rtol=1e-8):
+    """The model's validity flag of the states ``(r_c, T)`` (arrays)."""
+    return equilibrium_batch(r_c, T, material=mat, r_m=r_m, rtol=rtol)["valid"]
 
-    Returns ``dict(r_c, s, panels, r_m)``; each panel ``dict(model, params, r_c, T, mu_c,
-    slope, T_max, lock, release, boundary_at_rest)`` (its own ``r_c`` grid includes
-    the locking limit): ``lock`` the smallest ``r_c`` the
-    material can take (None: no limit), ``release`` maps each friction of
-    :data:`RELEASE_MU` to the release tension against ``r_c`` (``nan`` where the pocket
-    cannot hold at rest) and ``boundary_at_rest`` is the largest ``r_c`` where ``mu_c``
-    falls with ``r_c`` at ``T_ext = 0`` (None where it never falls).
+
+def _root(mat, T, r_c, slope, a, r_m):
+    """The boundary in the grid cell ``[r_c[a], r_c[a + 1]]``: first in a narrow bracket
+    round the grid slope's linear root (few solves), else in the cell, else in the cell
+    widened by a point each side (a root near a grid point). Bracket ends stay ``H``
+    inside the grid (Gent: beyond locking)."""
+    n, b = len(r_c), a + 1
+    guess = r_c[a] - slope[a] * (r_c[b] - r_c[a]) / (slope[b] - slope[a])
+    w = NARROW * (r_c[b] - r_c[a])
+    for lo, hi in (
+        (guess - w, guess + w),
+        (r_c[a], r_c[b]),
+        (r_c[max(a - 1, 0)], r_c[min(b + 1, n - 1)]),
+    ):
+        lo, hi = max(lo, r_c[0] + H), min(hi, r_c[-1] - H)
+        try:
+            return boundary_root(mat, T, lo, hi, r_m)
+        except SolverError:
+            last = (lo, hi)
+    raise SolverError(f"r_b at T_ext = {T:g}: no sign change on [{last[0]:.6g}, {last[1]:.6g}]")
+
+
+def _falling(mat, T, r_c, slope, tmax, r_m):
+    """The interval of ``r_c`` where ``mu_c`` falls at tension ``T``: ``(lo, hi, hi_is_root)``
+    or None. An end is a root of the slope, or the fold's edge: its first grid point on
+    the left, and past its end on the right (the drawing clips at ``T_max``)."""
+    fin = np.flatnonzero(np.isfinite(slope))
+    neg = fin[slope[fin] < 0]
+    if not neg.size:
+        return None
+    i, j = neg[0], neg[-1]
+    if np.any(slope[i : j + 1] >= 0) or not np.all(np.isfinite(slope[i : j + 1])):
+        raise SolverError(
+            f"runaway figure: mu_c falls on more than one interval of r_c at T_ext = {T:g}"
+        )
+    lo = r_c[i] if i == fin[0] else _root(mat, T, r_c, slope, i - 1, r_m)
+    if j < fin[-1]:
+        return lo, _root(mat, T, r_c, slope, j, r_m), True
+    return (lo, *_toward_fold_end(mat, T, r_c, tmax, j, r_m))
+
+
+def _toward_fold_end(mat, T, r_c, tmax, j, r_m):
+    """The right end of a falling interval that reaches the grid's last slope, ``r_c[j]``:
+    a root between it and the fold's end (probed at points closing in on the end, where
+    the slope of a decreasing ``T_max`` turns steeply positive), or past the end
+    (``(r, False)``; the drawing clips at ``T_max``)."""
+    m = np.flatnonzero(T < tmax)[-1]  # the last column in the fold
+    past = r_c[min(m + 1, len(r_c) - 1)]
+    if m + 1 >= len(r_c) or not np.isfinite(tmax[m + 1]):
+        return past, False
+    r_e = r_c[m] + (tmax[m] - T) / (tmax[m] - tmax[m + 1]) * (r_c[m + 1] - r_c[m])
+    a = max(r_c[j], r_c[0] + H)  # the slope's solves stay on the grid (Gent: locking)
+    for k in range(1, PROBES + 1):
+        r = r_c[j] + (r_e - r_c[j]) * (1 - 0.5**k)
+        try:
+            if mu_slope(mat, r, T, r_m) > 0:
+                return boundary_root(mat, T, a, r, r_m), True
+        except CtrtError:  # past the fold's end
+            break
+        a = r
+    return past, False
+
+
+def falling_region(mat, r_c, levels, slope, tmax, r_m=R_M_DEFAULT):
+    """Where ``mu_c`` falls with ``r_c`` at fixed ``T_ext``, level by level, its right end
+    (the boundary ``r_b(T)``) a root.
+
+    One level past the last level where ``mu_c`` falls, the boundary is continued by a
+    straight line through its last two roots (the drawing clips it at ``T_max``), so the
+    region reaches the ``T_max`` curve.
 
     Parameters
     ----------
-    n_r, n_s : int
-        Grid size along ``r_c`` and ``T_ext / T_max``.
+    mat : Material
+        The sheet.
+    r_c, levels : ndarray
+        The grid (coin radii) and its tension levels (T0).
+    slope : ndarray
+        The grid's slope (levels by ``r_c``), ``nan`` outside the realizable folds.
+    tmax : ndarray
+        ``T_max`` on the grid (T0).
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict
+        ``T, lo, hi, boundary`` per level (``nan`` where ``mu_c`` nowhere falls;
+        ``boundary`` is ``hi`` where that is a root) and ``extrapolated`` (the index of
+        the continued level, or None).
+    """
+    n = len(levels)
+    lo, hi, b = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
+    for k, T in enumerate(levels):
+        f = _falling(mat, float(T), r_c, slope[k], tmax, r_m)
+        if f is not None:
+            lo[k], hi[k] = f[:2]
+            b[k] = hi[k] if f[2] else np.nan
+    ext = None
+    roots = np.flatnonzero(np.isfinite(b))
+    if roots.size >= 2 and roots[-1] + 1 < n and np.isnan(lo[roots[-1] + 1]):
+        k = roots[-1]
+        if roots[-2] == k - 1:
+            ext = k + 1
+            lo[ext] = lo[k]
+            hi[ext] = b[ext] = max(lo[k], 2 * b[k] - b[k - 1])
+    return dict(T=np.asarray(levels, float), lo=lo, hi=hi, boundary=b, extrapolated=ext)
+
+
+def _bisect(good, lo, hi, steps=BISECT):
+    """Vectorised bisection: ``good(lo)`` True, ``good(hi)`` False; returns ``hi``."""
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        g = good(mid)
+        lo, hi = np.where(g, mid, lo), np.where(g, hi, mid)
+    return hi
+
+
+def unrealizable(mat, r_c, tmax, r_m=R_M_DEFAULT):
+    """The folds that exist in the model but are not realizable (the validity flag
+    False: Hookean, ``R' >= 0`` in the fold), as a region under ``T_max``.
+
+    Found where the state at ``(1 - NEAR) T_max`` is not valid; per column the lowest
+    such tension is a bisection on the flag, and the region's end along ``r_c`` (where
+    it meets ``T_max``) a bisection between the last such column and the next.
+
+    Parameters
+    ----------
+    mat : Material
+        The sheet.
+    r_c, tmax : ndarray
+        The grid (coin radii) and ``T_max`` on it (T0, ``nan`` beyond the limit).
+    r_m : float
+        The held edge.
+
+    Returns
+    -------
+    dict or None
+        ``r, T_lo, T_hi`` per column, ``r_end, T_end`` (the closing point), or None
+        where every fold is realizable.
+    """
+    fin = np.flatnonzero(np.isfinite(tmax))
+    bad = np.zeros(len(r_c), bool)  # a loose tolerance: only the flag is wanted
+    bad[fin] = ~_valid(mat, r_c[fin], tmax[fin] * (1 - NEAR), r_m, rtol=PROBE_RTOL)
+    if not bad.any():
+        return None
+    cols = np.flatnonzero(bad)
+    if np.any(np.diff(cols) != 1) or cols[-1] + 1 >= len(r_c):
+        raise SolverError("runaway figure: the folds that are not realizable are not one region")
+    rc, top = r_c[cols], tmax[cols] * (1 - NEAR)
+    lo = np.where(_valid(mat, rc, 0.0, r_m), 0.0, top)
+    t_lo = _bisect(lambda T: _valid(mat, rc, T, r_m), lo, np.maximum(top, lo))
+
+    def near_ok(r):
+        return _valid(mat, r, _t_max(mat, r, r_m) * (1 - NEAR), r_m)
+
+    r_end = float(_bisect(near_ok, np.array([r_c[cols[-1] + 1]]), np.array([rc[-1]]))[0])
+    t_end = float(_t_max(mat, np.array([r_end]), r_m)[0])
+    return dict(r=rc, T_lo=t_lo, T_hi=tmax[cols], r_end=r_end, T_end=t_end)
+
+
+def _panel_data(mat, grid, r_m):
+    """The data of one material's panel (see :func:`runaway_data`)."""
+    lock = mat.lock_r_c()
+    r_c = grid if lock is None else np.union1d(grid[grid > lock], [lock * (1 + 1e-6)])
+    tmax = _t_max(mat, r_c, r_m)
+    unreal = unrealizable(mat, r_c, tmax, r_m)
+    top = T_TOP if unreal is None else T_TALL  # a taller axis shows them (near T_max)
+    levels = np.linspace(0.0, top, round(top / DT) + 1)
+    d = slope_map(mat.name, mat.params(), r_c, levels, r_m, tmax)
+    rel = np.full((len(RELEASE_MU), len(r_c)), np.nan)
+    ok = np.isfinite(tmax)
+    if ok.any():  # every friction in one batch
+        rel[:, ok] = release_tension_batch(
+            r_c[ok][None, :], np.asarray(RELEASE_MU)[:, None], material=mat, r_m=r_m
+        )["T_release"]
+    fall = falling_region(mat, r_c, levels, d["slope"], tmax, r_m)
+    line_r, line_t = r_c[ok], tmax[ok]
+    if unreal is not None:  # the region's closing point is on the T_max line too
+        line_r, line_t = np.append(line_r, unreal["r_end"]), np.append(line_t, unreal["T_end"])
+        order = np.argsort(line_r)
+        line_r, line_t = line_r[order], line_t[order]
+    at_rest = fall["boundary"][0]
+    return dict(
+        model=mat.name,
+        params=mat.params(),
+        r_c=r_c,
+        lock=lock,
+        top=top,
+        release=dict(zip(RELEASE_MU, rel, strict=True)),
+        falling=fall,
+        unrealizable=unreal,
+        T_max_line=(line_r, line_t),
+        boundary_at_rest=None if np.isnan(at_rest) else float(at_rest),
+        **d,
+    )
+
+
+def runaway_data(n_r: int = 72, r_m: float = R_M_DEFAULT) -> dict:
+    """The data of the runaway figure, one panel per shipped material.
+
+    Returns ``dict(r_c, panels, r_m)``; each panel ``dict(model, params, r_c, lock, top,
+    release, falling, unrealizable, T_max_line, boundary_at_rest, T, mu_c, slope, valid,
+    T_max)``: its own ``r_c`` grid (from the locking limit ``lock``, None: no limit),
+    ``top`` its tension axis, the slope map of :func:`slope_map` on tension levels
+    :data:`DT` apart up to ``top``, ``falling`` the region of :func:`falling_region`,
+    ``unrealizable`` that of :func:`unrealizable`, ``release`` each friction of
+    :data:`RELEASE_MU` to the release tension against ``r_c`` (``nan`` where the pocket
+    cannot hold at rest), and ``boundary_at_rest`` the root ``r_b(0)`` (None where
+    ``mu_c`` never falls at rest). Lengths in coin radii, tensions in T0.
+
+    Parameters
+    ----------
+    n_r : int
+        Grid size along ``r_c`` (it brackets the boundary's roots).
     r_m : float
         The held edge.
     """
     grid = np.linspace(0.05, 0.95, n_r)
-    s = np.linspace(0.0, 0.995, n_s)
-    panels = []
-    for mat in shipped():
-        model, params = mat.name, mat.params()
-        lock = mat.lock_r_c()
-        r_c = grid if lock is None else np.union1d(grid, [lock * (1 + 1e-6)])
-        d = slope_map(model, params, r_c, s, r_m)
-        ok = mat.top_within_limit(r_c)
-        rel = np.full((len(RELEASE_MU), len(r_c)), np.nan)
-        if ok.any():  # every friction in one batch
-            rel[:, ok] = release_tension_batch(
-                r_c[ok][None, :], np.asarray(RELEASE_MU)[:, None], material=mat, r_m=r_m
-            )["T_release"]
-        rel = dict(zip(RELEASE_MU, rel, strict=True))
-        falling = r_c[np.nan_to_num(d["slope"][0], nan=1.0) < 0]
-        panels.append(
-            dict(
-                model=model,
-                params=params,
-                r_c=r_c,
-                lock=lock,
-                release=rel,
-                boundary_at_rest=float(falling.max()) if falling.size else None,
-                **d,
+    panels = [_panel_data(mat, grid, r_m) for mat in shipped()]
+    return dict(r_c=grid, panels=panels, r_m=r_m)
+
+
+def _regions(ax, p):
+    """Red under ``T_max`` (the fold), blue where ``mu_c`` falls (clipped to the fold),
+    the boundary from the same roots, and the hatched folds that are not realizable."""
+    from matplotlib.patches import Polygon
+
+    r, t = p["T_max_line"]
+    fold = Polygon(
+        np.column_stack([np.r_[r[0], r, r[-1]], np.r_[0.0, t, 0.0]]),
+        closed=True,
+        facecolor=RED,
+        edgecolor="none",
+        gid="fold",
+    )
+    ax.add_patch(fold)
+    f = p["falling"]
+    has = np.isfinite(f["lo"])
+    if has.any():
+        fill = ax.fill_betweenx(f["T"], f["lo"], f["hi"], where=has, color=BLUE, lw=0)
+        fill.set_gid("falling")
+        fill.set_clip_path(fold)
+        (ln,) = ax.plot(f["boundary"], f["T"], color=LINE, lw=1.2, gid="boundary")
+        ln.set_clip_path(fold)
+    u = p["unrealizable"]
+    if u is not None:
+        xy = np.r_[
+            np.column_stack([u["r"], u["T_lo"]]),
+            [[u["r_end"], u["T_end"]]],
+            np.column_stack([u["r"], u["T_hi"]])[::-1],
+        ]
+        ax.add_patch(
+            Polygon(
+                xy,
+                closed=True,
+                facecolor="white",
+                hatch="xxx",
+                edgecolor="0.3",
+                lw=0.6,
+                gid="unrealizable",
             )
         )
-    return dict(r_c=grid, s=s, panels=panels, r_m=r_m)
+
+
+def _visible_unrealizable(p) -> bool:
+    u = p["unrealizable"]
+    return u is not None and float(np.min(u["T_lo"])) < p["top"]
 
 
 def _panel(ax, d, p):
-    from matplotlib.colors import ListedColormap
-
     r_c = p["r_c"]
-    R = np.broadcast_to(r_c, p["T"].shape)
-    T = np.nan_to_num(p["T"], nan=0.0)
     ax.set_facecolor("0.85")  # no fold: above T_max
-    sign = np.where(np.isfinite(p["slope"]), np.sign(p["slope"]), np.nan)
-    ax.contourf(R, T, sign, levels=[-1.5, 0.0, 1.5], cmap=ListedColormap(["#9ecae1", "#fc9272"]))
-    if np.nanmin(sign) < 0 < np.nanmax(sign):
-        ax.contour(
-            R, T, np.nan_to_num(p["slope"], nan=1.0), levels=[0.0], colors="#08306b", linewidths=1.2
-        )
-    bad = np.isnan(p["mu_c"]) & np.isfinite(p["T"])
-    if bad.any():  # folds that exist in the model but are not realizable (Hookean)
-        ax.contourf(R, T, bad.astype(float), levels=[0.5, 1.5], colors=["white"], hatches=["xxx"])
-    fin = np.isfinite(p["T_max"])
-    ax.plot(r_c[fin], p["T_max"][fin], color="black", lw=1.2, label=TMAX_LABEL)
+    _regions(ax, p)
+    ax.plot(*p["T_max_line"], color="black", lw=1.2, label=TMAX_LABEL)
     for mu, ls in zip(RELEASE_MU, ("--", ":"), strict=True):
         rel = p["release"][mu]
         ok = np.isfinite(rel)  # none where the pocket cannot hold at rest
         ax.plot(r_c[ok], rel[ok], ls, color="black", lw=1.3, label=_release_label(mu))
     if p["lock"] is not None:
-        ax.axvspan(r_c[0], p["lock"], facecolor="0.45", hatch="\\\\", edgecolor="0.3")
+        ax.axvspan(d["r_c"][0], p["lock"], facecolor="0.45", hatch="\\\\", edgecolor="0.3")
     ax.axvspan(*TRICK_RANGE, facecolor="none", edgecolor="#d62728", lw=1.2, ls="-.")
-    ax.set(xlim=(d["r_c"][0], d["r_c"][-1]), ylim=(0, T_TOP))
-    ax.set_title(label(get_material(p["model"], **p["params"])), fontsize=10)
+    ax.set(xlim=(d["r_c"][0], d["r_c"][-1]), ylim=(0, p["top"]))
+    title = label(get_material(p["model"], **p["params"]))
+    if p["top"] != T_TOP:
+        title += f" (note the $T_{{ext}}$ axis, to {p['top']:g})"
+    ax.set_title(title, fontsize=10)
     b = p["boundary_at_rest"]
     if b is not None:
         ax.text(
             0.98,
             0.96,
-            f"at rest $\\mu_c$ falls with $r_c$ below $r_c$ = {b:.2f}",
+            f"at rest $\\mu_c$ falls with $r_c$ below $r_c$ = {b:.3f}",
             transform=ax.transAxes,
             ha="right",
             va="top",
             fontsize=8.5,
             bbox=dict(facecolor="white", alpha=0.85, edgecolor="none"),
+            gid="boundary_at_rest",
         )
+
+
+def _legend_handles(d, used):
+    from matplotlib.patches import Patch
+
+    handles = [
+        Patch(color=RED, label=r"$d\mu_c/dr_c > 0$: a slip feeds itself (ejection)"),
+        Patch(
+            color=BLUE,
+            label="$d\\mu_c/dr_c < 0$: a slip re-sticks or creeps, unless $\\mu_k$\n"
+            "is below the least $\\mu_c$ ahead: then it runs away at once",
+        ),
+    ]
+    if any(_visible_unrealizable(p) for p in d["panels"]):
+        handles.append(Patch(facecolor="white", hatch="xxx", edgecolor="0.3", label=UNREAL_LABEL))
+    if any(p["lock"] is not None for p in d["panels"]):
+        handles.append(
+            Patch(
+                facecolor="0.45",
+                hatch="\\\\",
+                edgecolor="0.3",
+                label="no such sheet (Gent: beyond locking)",
+            )
+        )
+    handles.append(
+        Patch(facecolor="none", edgecolor="#d62728", ls="-.", label="the trick's range of $r_c$")
+    )
+    return handles + [ln for ln in used[0].lines if not ln.get_label().startswith("_")]
 
 
 def build_runaway(d):
     """One panel per material, two columns: red where a slip feeds itself
-    (``d mu_c/d r_c > 0``: ejection), blue where it does not (re-stick or creep), grey
-    where no fold exists (``T_ext > T_max``). A spare panel holds the legend."""
-    from matplotlib.patches import Patch
-
+    (``d mu_c/d r_c > 0``: ejection), blue where ``mu_c`` falls (a slip re-sticks or
+    creeps unless ``mu_k`` is below the least ``mu_c`` ahead), grey where no fold exists
+    (``T_ext > T_max``), hatched white where a fold exists but is not realizable. A
+    spare panel holds the legend."""
     n = len(d["panels"])
     rows = -(-n // 2)
-    fig, axs = figure(rows, 2, size=(10.5, 4.1 * rows), sharex=True, sharey=True)
+    fig, axs = figure(rows, 2, size=(10.5, 4.1 * rows), sharex=True)
     used = axs.flat[:n]
     for ax, p in zip(used, d["panels"], strict=True):
         _panel(ax, d, p)
@@ -178,30 +491,13 @@ def build_runaway(d):
             ax.set_xlabel(r"$r_c$ (material radius on the coin edge; stretch on top $1/r_c$)")
             ax.xaxis.set_tick_params(labelbottom=True)
         ax.set_ylabel(r"edge tension $T_{ext}/T_0$")
-    regions = [
-        Patch(color="#fc9272", label=r"$d\mu_c/dr_c > 0$: slip feeds itself (ejection)"),
-        Patch(color="#9ecae1", label=r"$d\mu_c/dr_c < 0$: slip starves (re-stick, creep)"),
-        Patch(
-            facecolor="white",
-            hatch="xxx",
-            edgecolor="0.3",
-            label="Hookean fold not realizable ($R' \\geq 0$)",
-        ),
-        Patch(
-            facecolor="0.45",
-            hatch="\\\\",
-            edgecolor="0.3",
-            label="no such sheet (Gent: beyond locking)",
-        ),
-        Patch(facecolor="none", edgecolor="#d62728", ls="-.", label="the trick's range of $r_c$"),
-    ]
-    lines = [ln for ln in used[1].lines if not ln.get_label().startswith("_")]
+    handles = _legend_handles(d, used)
     if n % 2:  # the spare panel holds the legend
         spare = axs.flat[n]
         spare.set_axis_off()
-        spare.legend(handles=regions + lines, loc="center", fontsize=8.5, frameon=False)
+        spare.legend(handles=handles, loc="center", fontsize=8.5, frameon=False)
     else:
-        used[1].legend(handles=regions + lines, loc="upper right", fontsize=7.5, framealpha=0.9)
+        used[1].legend(handles=handles, loc="upper right", fontsize=7.5, framealpha=0.9)
     fig.suptitle(
         "Where is the release a runaway? The sign of $d\\mu_c/dr_c$ at fixed edge tension",
         fontsize=11,
@@ -209,7 +505,10 @@ def build_runaway(d):
     caption(
         fig,
         f"extra (paper Sect. 2.1.2, the subcritical claim): r_m = {d['r_m']:g}; a slip starts "
-        "on a release line; in the blue region the next event is a re-stick or creep, not "
-        "the ejection",
+        "on a release line, at the frozen T_ext. Red: mu_c rises with r_c, the slip feeds "
+        "itself (ejection). Blue: mu_c falls as r_c grows, so the slip re-sticks (or, with "
+        "mu_k = mu_s, creeps) unless mu_k is already below the least mu_c ahead (up to where "
+        "the fold vanishes): then it runs away at once (Mooney-Rivlin at r_c = 0.15, mu_s "
+        "0.6, mu_k 0.45). Boundary: roots of d mu_c/d r_c = 0 every 0.02 T0",
     )
     return fig
