@@ -1,8 +1,10 @@
 """Plots of the benchmark tables (matplotlib is imported only here).
 
 Every plot keeps its legend out of the data (one legend for the figure, under the
-panels) and leaves room inside each panel for the tolerance labels, so no label
-covers a curve and no tick label is clipped.
+panels) and leaves room inside each panel for the tolerance labels. The labels are
+placed after the layout: each tries a few spots round its point and takes the first
+that covers no other label, no curve and no marker; a label with no free spot is left
+out (its value is in the table), so no label overprints another or the data.
 """
 
 from __future__ import annotations
@@ -14,6 +16,9 @@ from ..output.writers import save_figure
 
 LEGEND_FONT = 8
 LABEL_FONT = 6
+# where a label may sit, offsets from its point (points; "w": the label's width to the left)
+SPOTS = ((3, 3), (3, -9), ("w", 3), ("w", -9), (-3, 8), (-3, -15), (8, 0), ("w8", 0))
+XLABEL = "achieved relative error (max over r_h, R_h, mu_c)"
 MARGINS = (0.12, 0.1)  # room inside a log-log panel (fraction of the data span)
 
 
@@ -27,9 +32,15 @@ def _pyplot():
 
 
 def _legend_below_and_save(fig, axes, path: Path, ncol: int = 3, top: float = 0.93) -> None:
+    """:func:`_legend_below`, then the figure written atomically and freed."""
+    _legend_below(fig, axes, ncol, top)
+    save_figure(fig, path, dpi=100)
+    _pyplot().close(fig)
+
+
+def _legend_below(fig, axes, ncol: int = 3, top: float = 0.93) -> None:
     """One legend for all panels under them, the panels laid out above it (and below
-    ``top``, the suptitle's room), written atomically; the figure is freed."""
-    plt = _pyplot()
+    ``top``, the suptitle's room), then each panel's labels placed."""
     handles, labels = {}, []
     for ax in axes:
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
@@ -50,8 +61,67 @@ def _legend_below_and_save(fig, axes, path: Path, ncol: int = 3, top: float = 0.
         fig.tight_layout(rect=(0.0, height + 0.01, 1.0, top))
     else:
         fig.tight_layout(rect=(0.0, 0.0, 1.0, top))
-    save_figure(fig, path, dpi=100)
-    plt.close(fig)
+    fig.canvas.draw()
+    for ax in axes:
+        place_labels(ax)
+
+
+def _obstacles(ax):
+    """The data in display space: every line's path and a box round every marker."""
+    from matplotlib.transforms import Bbox
+
+    paths, boxes = [], []
+    for ln in ax.lines:
+        paths.append(ln.get_transform().transform_path(ln.get_path()))
+        if ln.get_marker() not in (None, "None", "", " "):
+            r = 0.5 * ln.get_markersize() * ax.figure.dpi / 72 + 1
+            for x, y in ln.get_transform().transform(ln.get_xydata()):
+                boxes.append(Bbox.from_extents(x - r, y - r, x + r, y + r))
+    return paths, boxes
+
+
+def place_labels(ax) -> None:
+    """Draw the labels queued on ``ax`` (``ax._pending_labels``: ``(text, (x, y), color)``
+    in data coordinates), each at the first of :data:`SPOTS` where it stays in the axes and
+    covers no placed label, curve or marker; a label with no such spot is left out.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        A panel, laid out (its limits and position final).
+    """
+    pending = getattr(ax, "_pending_labels", [])
+    if not pending:
+        return
+    renderer = ax.figure.canvas.get_renderer()
+    paths, boxes = _obstacles(ax)
+    placed = [t.get_window_extent(renderer) for t in ax.texts]
+    inside = ax.get_window_extent(renderer)
+    for text, xy, color in pending:
+        for dx, dy in SPOTS:
+            ann = ax.annotate(
+                text,
+                xy,
+                xytext=(0, dy),
+                textcoords="offset points",
+                fontsize=LABEL_FONT,
+                color=color,
+            )
+            w = ann.get_window_extent(renderer).width * 72 / ax.figure.dpi
+            off = -w - 3 if dx == "w" else -w - 8 if dx == "w8" else dx
+            ann.set_position((off, dy))
+            bb = ann.get_window_extent(renderer).padded(1)
+            free = (
+                inside.contains(bb.x0, bb.y0)
+                and inside.contains(bb.x1, bb.y1)
+                and not any(bb.overlaps(o) for o in placed + boxes)
+                and not any(p.intersects_bbox(bb, filled=False) for p in paths)
+            )
+            if free:
+                placed.append(bb)
+                break
+            ann.remove()
+    ax._pending_labels = []
 
 
 def plot_work_precision(
@@ -59,7 +129,7 @@ def plot_work_precision(
     rows: list[dict],
     title: str,
     info: dict,
-    xlabel: str = "achieved relative error (max over r_h, R_h, mu_c)",
+    xlabel: str = XLABEL,
 ) -> Path:
     """Log-log work-precision plot (time against achieved error), one panel per state.
 
@@ -78,6 +148,24 @@ def plot_work_precision(
     xlabel : str
         The error axis label.
     """
+    fig = work_precision_figure(rows, title, info, xlabel)
+    save_figure(fig, path, dpi=100)
+    _pyplot().close(fig)
+    return path
+
+
+def work_precision_figure(rows: list[dict], title: str, info: dict, xlabel: str = XLABEL):
+    """The figure of :func:`plot_work_precision`, laid out and labelled, not saved.
+
+    Parameters
+    ----------
+    rows, title, info, xlabel
+        As for :func:`plot_work_precision`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     plt = _pyplot()
     states = list(dict.fromkeys(r["state"] for r in rows))
     fig, axs = plt.subplots(1, len(states), figsize=(6.5 * len(states), 6.0), squeeze=False)
@@ -91,8 +179,8 @@ def plot_work_precision(
         f"python {info['python']}, {info['repeats']} repeats)",
         fontsize=10,
     )
-    _legend_below_and_save(fig, axs[0], path)
-    return path
+    _legend_below(fig, axs[0])
+    return fig
 
 
 def _panel(ax, sub):
@@ -117,15 +205,9 @@ def _panel(ax, sub):
             continue
         err = [max(r["error"], 1e-16) for r in pts]
         (ln,) = ax.loglog(err, [r["time_s"] for r in pts], "o-", ms=4, label=m)
+        queue = ax.__dict__.setdefault("_pending_labels", [])  # placed after the layout
         for r, e in zip(pts, err, strict=True):
-            ax.annotate(
-                f"{r['tol']:.0e}",
-                (e, r["time_s"]),
-                fontsize=LABEL_FONT,
-                color=ln.get_color(),
-                xytext=(3, 3),
-                textcoords="offset points",
-            )
+            queue.append((f"{r['tol']:.0e}", (e, r["time_s"]), ln.get_color()))
 
 
 def plot_stepping(path: Path, rows: list[dict]) -> Path:
