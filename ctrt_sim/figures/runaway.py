@@ -40,10 +40,6 @@ TMAX_LABEL = r"$T_{max}(r_c)$: no fold above it (grey)"
 UNREAL_LABEL = "Hookean fold not realizable ($R' \\geq 0$)"
 
 
-def _release_label(mu):
-    return rf"release tension, $\mu_s$ = {mu:g}"
-
-
 def mu_slope(mat, r_c: float, T: float, r_m: float = R_M_DEFAULT) -> float:
     """``d mu_c/d r_c`` at fixed ``T_ext`` by a central difference of two scalar solves.
 
@@ -208,23 +204,17 @@ def _toward_fold_end(mat, T, r_c, tmax, j, r_m):
 
 
 def falling_region(mat, r_c, levels, slope, tmax, r_m=R_M_DEFAULT):
-    """Where ``mu_c`` falls with ``r_c`` at fixed ``T_ext``, level by level, its right end
-    (the boundary ``r_b(T)``) a root.
-
-    One level past the last level where ``mu_c`` falls, the boundary is continued by a
-    straight line through its last two roots (the drawing clips it at ``T_max``), so the
-    region reaches the ``T_max`` curve.
+    """Where ``mu_c`` falls with ``r_c`` at fixed ``T_ext``, level by level, its ends roots
+    of the slope (or the fold's edges). One level past the last, the boundary is continued
+    through its last two roots (the drawing clips it at ``T_max``).
 
     Parameters
     ----------
     mat : Material
         The sheet.
-    r_c, levels : ndarray
-        The grid (coin radii) and its tension levels (T0).
-    slope : ndarray
-        The grid's slope (levels by ``r_c``), ``nan`` outside the realizable folds.
-    tmax : ndarray
-        ``T_max`` on the grid (T0).
+    r_c, levels, slope, tmax : ndarray
+        The grid (coin radii), its tension levels (T0), its slope (levels by ``r_c``,
+        ``nan`` outside the realizable folds) and ``T_max`` on it.
     r_m : float
         The held edge.
 
@@ -345,15 +335,13 @@ def _panel_data(mat, grid, r_m):
 def runaway_data(n_r: int = 72, r_m: float = R_M_DEFAULT) -> dict:
     """The data of the runaway figure, one panel per shipped material.
 
-    Returns ``dict(r_c, panels, r_m)``; each panel ``dict(model, params, r_c, lock, top,
-    release, falling, unrealizable, T_max_line, boundary_at_rest, T, mu_c, slope, valid,
-    T_max)``: its own ``r_c`` grid (from the locking limit ``lock``, None: no limit),
-    ``top`` its tension axis, the slope map of :func:`slope_map` on tension levels
-    :data:`DT` apart up to ``top``, ``falling`` the region of :func:`falling_region`,
-    ``unrealizable`` that of :func:`unrealizable`, ``release`` each friction of
-    :data:`RELEASE_MU` to the release tension against ``r_c`` (``nan`` where the pocket
-    cannot hold at rest), and ``boundary_at_rest`` the root ``r_b(0)`` (None where
-    ``mu_c`` never falls at rest). Lengths in coin radii, tensions in T0.
+    Returns ``dict(r_c, panels, r_m)``; each panel has its ``r_c`` grid (from the locking
+    limit ``lock``, None: none), ``top`` (its ``T_ext`` axis), ``T_max_line``, the
+    :func:`slope_map` on levels :data:`DT` apart, ``falling`` (:func:`falling_region`),
+    ``unrealizable`` (:func:`unrealizable`), ``release`` (each friction of
+    :data:`RELEASE_MU` to the release tension against ``r_c``, ``nan`` where the pocket
+    cannot hold) and ``boundary_at_rest`` (the root ``r_b(0)``, None where ``mu_c``
+    never falls at rest). Lengths in coin radii, tensions in T0.
 
     Parameters
     ----------
@@ -422,7 +410,9 @@ def _panel(ax, d, p):
     for mu, ls in zip(RELEASE_MU, ("--", ":"), strict=True):
         rel = p["release"][mu]
         ok = np.isfinite(rel)  # none where the pocket cannot hold at rest
-        ax.plot(r_c[ok], rel[ok], ls, color="black", lw=1.3, label=_release_label(mu))
+        ax.plot(
+            r_c[ok], rel[ok], ls, color="black", lw=1.3, label=rf"release tension, $\mu_s$ = {mu:g}"
+        )
     if p["lock"] is not None:
         ax.axvspan(d["r_c"][0], p["lock"], facecolor="0.45", hatch="\\\\", edgecolor="0.3")
     ax.axvspan(*TRICK_RANGE, facecolor="none", edgecolor="#d62728", lw=1.2, ls="-.")
@@ -460,14 +450,8 @@ def _legend_handles(d, used):
     if any(_visible_unrealizable(p) for p in d["panels"]):
         handles.append(Patch(facecolor="white", hatch="xxx", edgecolor="0.3", label=UNREAL_LABEL))
     if any(p["lock"] is not None for p in d["panels"]):
-        handles.append(
-            Patch(
-                facecolor="0.45",
-                hatch="\\\\",
-                edgecolor="0.3",
-                label="no such sheet (Gent: beyond locking)",
-            )
-        )
+        lock = "no such sheet (Gent: beyond locking)"
+        handles.append(Patch(facecolor="0.45", hatch="\\\\", edgecolor="0.3", label=lock))
     handles.append(
         Patch(facecolor="none", edgecolor="#d62728", ls="-.", label="the trick's range of $r_c$")
     )
