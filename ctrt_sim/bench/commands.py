@@ -13,7 +13,6 @@ median of the repeat ratios.
 
 from __future__ import annotations
 
-import json
 import re
 import subprocess
 import sys
@@ -22,6 +21,7 @@ import time
 from pathlib import Path
 
 from .._resources import scenario_path
+from ..sweep.map_spec import material_label
 from .goals import _ratios, _row
 
 SWEEP_TARGET = 4.0  # `ctrt-sim sweep will_it_work_sweep` / one-figure process
@@ -130,12 +130,22 @@ def _scaling(tmp: Path, repeats: int, n: int = 300) -> list[dict]:
 
 
 def _big_map(tmp: Path) -> list[dict]:
-    """Goal 10 (reported): a 1000 x 1000 map on every core, seconds per material."""
-    spec = map_sweep_file(tmp, 1000)
-    out = tmp / "m1000"
-    wall = _timed(["-m", "ctrt_sim", "sweep", str(spec), "--out", str(out)])
-    summary = json.loads((out / "sweep_summary.json").read_text())
-    rows = [_row("10 big map", "1000 x 1000 x 4 map, every core, process", [wall], "s")]
-    for label, sec in summary.get("map_seconds", {}).items():
-        rows.append(_row("10 big map", f"1000 x 1000, {label} (summed over workers)", [sec], "s"))
+    """Goal 10 (reported): a 1000 x 1000 map of each material of the shipped map, one
+    material a command (a map holds at most a million points), on every core."""
+    from ..sweep.spec import load_sweep
+
+    rows = []
+    for model, params in load_sweep(scenario_path("will_it_work_sweep.toml")).map.materials:
+        label = material_label(model, params)
+        p = tmp / "map1000_sweep.toml"
+        p.write_text(
+            f'[sweep]\nname = "1000 x 1000 {label}"\n[map]\n'
+            "r_c = { from = 0.1, to = 0.7, num = 1000 }\n"
+            "mu_s = { from = 0.2, to = 1.4, num = 1000 }\n"
+            f'materials = ["{label}"]\n'
+        )
+        wall = _timed(["-m", "ctrt_sim", "sweep", str(p), "--out", str(tmp / "m1000")])
+        rows.append(
+            _row("10 big map", f"1000 x 1000 map of {label}, every core, process", [wall], "s")
+        )
     return rows
