@@ -15,7 +15,7 @@ goal is only reported).
    ``simulate`` does it against each state solved alone.
 4. ``output steps``: the same push at 100 x the output steps.
 5. ``animation``: the classic run written with its GIF against without.
-6. ``map``: the will-it-work map, 4 materials, on one and on two workers.
+6. ``map``: the default map (every shipped material), on one and on two workers.
 """
 
 from __future__ import annotations
@@ -358,7 +358,7 @@ def goal_animation(repeats: int, quick: bool) -> list[dict]:
 
 
 def goal_map(quick: bool) -> list[dict]:
-    """The will-it-work map of 4 materials (quick: 100 x 100), on 1 and 2 workers."""
+    """The default map, every shipped material (quick: 100 x 100), on 1 and 2 workers."""
     import numpy as np
 
     from ..sweep.map import MapSpec, compute_map
@@ -371,7 +371,7 @@ def goal_map(quick: bool) -> list[dict]:
         rows.append(
             _row(
                 "6 map",
-                f"{n} x {n} x 4 materials, {w} worker{'s' if w > 1 else ''}",
+                f"{n} x {n} x {len(spec.materials)} materials, {w} worker{'s' if w > 1 else ''}",
                 [m.wall_s],
                 "s",
                 MAP_TARGET_S if n == 300 else None,
