@@ -1,6 +1,7 @@
-"""The physics page of the docs states Fig. 15's numbers as the figure computes them (never typed apart
-from the data): the largest Hookean / neo-Hookean difference of R_h on the trick's
-range 0.2 <= r_c <= 0.5, and the r_c below which it exceeds the paper's 20 %."""
+"""The physics page of the docs states Fig. 15's numbers as the figure computes them
+(never typed apart from the data): the largest Hookean / neo-Hookean difference of R_h
+on the trick's range 0.2 <= r_c <= 0.5, and the r_c below which it exceeds the paper's
+20 %."""
 
 from conftest import ROOT
 
