@@ -375,7 +375,8 @@ def _regions(ax, p):
         fill = ax.fill_betweenx(f["T"], f["lo"], f["hi"], where=has, color=BLUE, lw=0)
         fill.set_gid("falling")
         fill.set_clip_path(fold)
-        (ln,) = ax.plot(f["boundary"], f["T"], color=LINE, lw=1.2, gid="boundary")
+        rb, fin = np.asarray(f["boundary"], float), np.isfinite(f["boundary"])
+        (ln,) = ax.plot(rb[fin], f["T"][fin], color=LINE, lw=1.2, gid="boundary")
         ln.set_clip_path(fold)
     u = p["unrealizable"]
     if u is not None:
