@@ -40,11 +40,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._checks import R_M_DEFAULT, fmt, suggest
+from .._checks import R_M_DEFAULT, fmt
 from .._resources import scenario_path
 from ..errors import SceneError
 from ..model.material import Material
-from ..sim._schema import Problems, check_kind, check_value, read_toml
+from ..sim._schema import Problems, check_kind, check_value, read_toml, walk_tables
 from ..sim.scene import _material
 from .values import UNCERTAIN, Value, parse_value
 
@@ -189,56 +189,29 @@ def _grid(raw, probs) -> tuple | None:
 
 
 def _tables(raw, probs) -> dict:
-    """Every table and key against :data:`SCHEMA`; the model's parameters pass through."""
-    vals: dict[str, dict] = {}
-    for t, body in raw.items():
-        if t not in SCHEMA:
-            probs.add(
-                f"[{t}]", f"[{t}]: unknown table{suggest(t, SCHEMA)}; allowed: {', '.join(SCHEMA)}"
-            )
-            continue
-        if not isinstance(body, dict):
-            probs.add(t, f"{t} = {fmt(body)}: must be a table [{t}]")
-            continue
-        vals[t] = {}
-        for k, v in body.items():
-            key = f"{t}.{k}"
-            if k not in SCHEMA[t]:
-                if t == "sheet":  # a model parameter: the model checks it
-                    if isinstance(v, dict):
-                        probs.add(key, f"{key} = {fmt(v)}: {ONLY_UNCERTAIN}")
-                    else:
-                        vals[t][k] = v
-                    continue
-                probs.add(
-                    key,
-                    f"{key}: unknown key{suggest(k, SCHEMA[t])}; allowed: {', '.join(SCHEMA[t])}",
-                )
-                continue
-            kind, _, check = SCHEMA[t][k]
-            if kind == "value":
-                got = parse_value(key, v, probs)
-            elif kind == "grid":
-                got = _grid(v, probs)
-            elif key == "sheet.r_m" and isinstance(v, dict):
-                probs.add(key, f"{key} = {fmt(v)}: {ONLY_UNCERTAIN}")
-                got = None
-            else:
-                got = check_value(key, v, kind, check, probs)
-            if got is not None:
-                vals[t][k] = got
-        for k, (_, req, _) in SCHEMA[t].items():
-            if req and k not in body:
-                probs.add(f"{t}.{k}", f"{t}.{k}: missing (required in [{t}])")
-    for t in REQUIRED:
-        if t not in raw:
-            probs.add(
-                f"[{t}]",
-                f"[{t}]: missing table (a design needs "
-                + ", ".join(f"[{x}]" for x in REQUIRED)
-                + ")",
-            )
-    return vals
+    """Every table and key against :data:`SCHEMA`; the model's parameters pass through
+    (numbers only: a material parameter cannot be uncertain)."""
+
+    def read(key, v, kind, check):
+        if kind == "value":
+            return parse_value(key, v, probs)
+        if kind == "grid":
+            return _grid(v, probs)
+        if key == "sheet.r_m" and isinstance(v, dict):
+            probs.add(key, f"{key} = {fmt(v)}: {ONLY_UNCERTAIN}")
+            return None
+        return check_value(key, v, kind, check, probs)
+
+    def extra(t, k, v):
+        if t != "sheet":
+            return False, None
+        if isinstance(v, dict):  # a model parameter: the model checks it
+            probs.add(f"{t}.{k}", f"{t}.{k} = {fmt(v)}: {ONLY_UNCERTAIN}")
+            return True, None
+        return True, v
+
+    needs = "a design needs " + ", ".join(f"[{x}]" for x in REQUIRED)
+    return walk_tables(raw, probs, SCHEMA, REQUIRED, needs, read, extra)
 
 
 def _sheet_material(vals, probs):

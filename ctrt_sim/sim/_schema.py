@@ -175,13 +175,38 @@ def check_steps(steps, probs: Problems):
     return steps if all(ok) else None
 
 
-def check_tables(raw: dict, probs: Problems) -> dict[str, dict]:
-    """Every table and key of a scene against :data:`SCHEMA`; returns the values that pass."""
+def walk_tables(raw: dict, probs: Problems, schema: dict, required, needs: str, read, extra):
+    """Every table and key of a file against ``schema``; returns the values that pass.
+
+    Parameters
+    ----------
+    raw : dict
+        The file's tables.
+    probs : Problems
+        Collects one line per problem.
+    schema : dict
+        ``table -> key -> (kind, required, check)``.
+    required : sequence of str
+        Tables the file must have; ``needs`` says which, for the message
+        (``"a scene needs [sheet], [friction] and [push]"``).
+    needs : str
+        The missing-table message's end.
+    read : callable
+        ``read(key, value, kind, check)``: the checked value, or None (problem added).
+    extra : callable
+        ``extra(table, key, value)``: for a key ``schema`` does not name, ``(True, v)``
+        to keep ``v`` (None: a problem it added itself), ``(False, None)`` for "unknown key".
+
+    Returns
+    -------
+    dict
+        ``table -> key -> value`` for what passed.
+    """
     vals: dict[str, dict] = {}
     for t, body in raw.items():
-        if t not in SCHEMA:
+        if t not in schema:
             probs.add(
-                f"[{t}]", f"[{t}]: unknown table{suggest(t, SCHEMA)}; allowed: {', '.join(SCHEMA)}"
+                f"[{t}]", f"[{t}]: unknown table{suggest(t, schema)}; allowed: {', '.join(schema)}"
             )
             continue
         if not isinstance(body, dict):
@@ -189,31 +214,45 @@ def check_tables(raw: dict, probs: Problems) -> dict[str, dict]:
             continue
         vals[t] = {}
         for k, v in body.items():
-            if k not in SCHEMA[t] and t == MODEL_TABLE:
-                vals[t][k] = v  # a model parameter: the model checks it (scene._material)
-                continue
-            if k not in SCHEMA[t]:
-                probs.add(
-                    f"{t}.{k}",
-                    f"{t}.{k}: unknown key{suggest(k, SCHEMA[t])}; allowed: {', '.join(SCHEMA[t])}",
-                )
-                continue
-            kind, _, check = SCHEMA[t][k]
-            if kind == "steps":
-                got = check_steps(v, probs)
+            key = f"{t}.{k}"
+            if k in schema[t]:
+                got = read(key, v, *(schema[t][k][0], schema[t][k][2]))
             else:
-                got = check_value(f"{t}.{k}", v, kind, check, probs)
+                known, got = extra(t, k, v)
+                if not known:
+                    probs.add(
+                        key,
+                        f"{key}: unknown key{suggest(k, schema[t])}; "
+                        f"allowed: {', '.join(schema[t])}",
+                    )
             if got is not None:
                 vals[t][k] = got
-        for k, (_, req, _) in SCHEMA[t].items():
+        for k, (_, req, _) in schema[t].items():
             if req and k not in body:
                 probs.add(f"{t}.{k}", f"{t}.{k}: missing (required in [{t}])")
-    for t in REQUIRED_TABLES:
+    for t in required:
         if t not in raw:
-            probs.add(
-                f"[{t}]", f"[{t}]: missing table (a scene needs [sheet], [friction] and [push])"
-            )
+            probs.add(f"[{t}]", f"[{t}]: missing table ({needs})")
     return vals
+
+
+def check_tables(raw: dict, probs: Problems) -> dict[str, dict]:
+    """Every table and key of a scene against :data:`SCHEMA`; returns the values that pass.
+
+    The keys of ``[material]`` other than ``model`` are the chosen model's parameters:
+    they pass here and the model checks them (:func:`ctrt_sim.sim.scene._material`).
+    """
+
+    def read(key, v, kind, check):
+        if kind == "steps":
+            return check_steps(v, probs)
+        return check_value(key, v, kind, check, probs)
+
+    def extra(t, k, v):
+        return (True, v) if t == MODEL_TABLE else (False, None)
+
+    needs = "a scene needs [sheet], [friction] and [push]"
+    return walk_tables(raw, probs, SCHEMA, REQUIRED_TABLES, needs, read, extra)
 
 
 def kind_of(raw: dict) -> str | None:
