@@ -358,6 +358,11 @@ def solve(
     return Solution(y, ys[:-1], nfev, steps)
 
 
+def _first_fraction(rtol: float) -> float:
+    """The batch integrator's first trial step on ``s`` in ``[0, 1]`` at tolerance ``rtol``."""
+    return min(1.0, FIRST_STEP_FRACTION * (rtol / FIRST_STEP_RTOL) ** FIRST_STEP_EXP)
+
+
 def _grow_all(err):
     import numpy as np
 
@@ -387,8 +392,9 @@ def solve_batch(
         a tuple of state arrays, ``p`` the tuple ``params`` for the same elements.
     y0 : tuple of ndarray
         Initial states, one equal-length array per state.
-    rtol, atol : float
-        Tolerances (scipy's DOP853 norm), met by every element.
+    rtol, atol : float or ndarray
+        Tolerances (scipy's DOP853 norm), met by every element: one for all, or one per
+        element (kept aligned as elements finish, like ``params``).
     params : tuple of ndarray
         Per-element parameters of ``f`` (kept aligned as elements finish).
     max_steps : int
@@ -413,15 +419,21 @@ def solve_batch(
     y = tuple(np.array(v, dtype=float) for v in y0)
     out = [v.copy() for v in y]
     p = tuple(np.broadcast_to(np.asarray(v, dtype=float), y[0].shape).copy() for v in params)
+    per_element = np.ndim(rtol) > 0 or np.ndim(atol) > 0
+    tol = tuple(np.broadcast_to(np.asarray(v, dtype=float), y[0].shape) for v in (rtol, atol))
     live = np.isfinite(sum(y))  # a non-finite start ends as nan at once
     for v in out:
         v[~live] = np.nan
     idx = np.flatnonzero(live)
-    y, p = (tuple(v[idx] for v in x) for x in (y, p))
+    y, p, tol = (tuple(v[idx] for v in x) for x in (y, p, tol))
+    if not per_element:
+        tol = (rtol, atol)
     s = np.zeros(idx.size)
-    h = np.full(
-        idx.size, min(1.0, FIRST_STEP_FRACTION * (rtol / FIRST_STEP_RTOL) ** FIRST_STEP_EXP)
-    )
+    if per_element:  # the first trial step of each distinct tolerance
+        rts, inv = np.unique(tol[0], return_inverse=True)
+        h = np.array([_first_fraction(float(r)) for r in rts], dtype=float)[inv.ravel()]
+    else:
+        h = np.full(idx.size, _first_fraction(rtol))
     _COUNTS["batch_integrations"] += 1
     with np.errstate(all="ignore"):
         k0 = tuple(f(s, y, p))
@@ -430,7 +442,7 @@ def solve_batch(
                 _COUNTS["batch_steps"] += i
                 return tuple(out)
             h = np.minimum(h, 1.0 - s)
-            y_new, k_new, e5, e3 = bstep(lambda t, v, p=p: f(t, v, p), s, y, k0, h, rtol, atol)
+            y_new, k_new, e5, e3 = bstep(lambda t, v, p=p: f(t, v, p), s, y, k0, h, *tol)
             den = np.sqrt((e5 + E3_WEIGHT * e3) * dim)
             err = np.where(den > 0, h * e5 / np.where(den > 0, den, 1.0), 0.0)
             bad = ~np.isfinite(err)
@@ -449,4 +461,6 @@ def solve_batch(
                 keep = ~fin
                 idx, s, h = idx[keep], s[keep], h[keep]
                 y, k0, p = (tuple(v[keep] for v in x) for x in (y, k0, p))
+                if per_element:
+                    tol = tuple(v[keep] for v in tol)
     raise SolverError(f"batch integrator: more than {max_steps} steps")

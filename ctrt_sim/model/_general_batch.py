@@ -30,7 +30,8 @@ SECANT_PASSES = 6  # passes of the batch secant before Illinois takes the rest
 
 
 def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
-    """``(q, tau_c, N_c)`` with ``T_ext(q) = T`` on ``[1, L]`` per element.
+    """``(q, tau_c, N_c)`` with ``T_ext(q) = T`` on ``[1, L]`` per element, each to its own
+    tolerance ``rtol`` (an array like ``rc``).
 
     The root is sought in coordinates that make the function nearly straight:
     ``y = T_ext/T_max ~ 1 - (1 - x)^p`` with ``x = (q - 1)/(L - 1)``, so
@@ -46,16 +47,17 @@ def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
 
     def F(z, idx):
         x = 1.0 - np.expm1(z) * (L[idx] - 1.0)
-        tau, N = sh.region2_batch(mat, x, L[idx], rtol)
+        tau, N = sh.region2_batch(mat, x, L[idx], rtol[idx])
         r_h = rc[idx] * np.exp(tau)
-        a_m, b_m = sh.region3_batch(mat, x, np.log(r_m / r_h), rtol)
+        a_m, b_m = sh.region3_batch(mat, x, np.log(r_m / r_h), rtol[idx])
         Tx = mat.T_radial(a_m, b_m)
         q[idx], tau_c[idx], N_c[idx], last_T[idx] = x, tau, N, Tx
         return np.log1p(-np.minimum(Tx / tmax[idx], 1.0 - 1e-16)) - lyt[idx]
 
     def converged(idx, z, fz, a, b):
-        close = np.abs(last_T[idx] - T[idx]) <= 1e-3 * rtol * np.maximum(T[idx], 1e-300)
-        return close | (np.abs(b - a) <= 1e-3 * rtol * np.abs(z))
+        tol = 1e-3 * rtol[idx]
+        close = np.abs(last_T[idx] - T[idx]) <= tol * np.maximum(T[idx], 1e-300)
+        return close | (np.abs(b - a) <= tol * np.abs(z))
 
     todo = np.arange(rc.size)
     guess = _family_guess(mat, rc, L, tmax, lyt, r_m, rtol)
@@ -78,21 +80,25 @@ def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
 def _family_guess(mat, rc, L, tmax, lyt, r_m, rtol):
     """First guesses ``z`` and slopes ``dF/dz`` per element, read off a fold family of
     ``FAMILY_N`` states per distinct ``r_c`` (``F`` is nearly linear in ``z``, so
-    linear interpolation of ``z`` against ``ln(1 - T_ext/T_max)`` is close); None when
-    the families would cost more than ``FAMILY_SHARE`` of the batch."""
+    linear interpolation of ``z`` against ``ln(1 - T_ext/T_max)`` is close), each
+    family at the tightest tolerance of its elements; None when the families would
+    cost more than ``FAMILY_SHARE`` of the batch."""
     uniq, first, inv = np.unique(rc, return_index=True, return_inverse=True)
     inv = inv.ravel()
     if uniq.size * FAMILY_N > FAMILY_SHARE * rc.size:
         return None
     z_lo = np.zeros(uniq.size)
     np.minimum.at(z_lo, inv, lyt)  # the deepest ln(1 - T/T_max) of each r_c
+    rtol_u = np.full(uniq.size, np.inf)
+    np.minimum.at(rtol_u, inv, rtol)
+    rtol_f = np.repeat(rtol_u, FAMILY_N)
     # from the deepest guess (p >= 1: z >= ln(1 - T/T_max)) up to rest, z = 0
     grid = (FAMILY_REACH * z_lo)[:, None] * np.linspace(1.0, 0.0, FAMILY_N)[None, :]
     rc_f, tmax_f = np.repeat(uniq, FAMILY_N), np.repeat(tmax[first], FAMILY_N)
     x = 1.0 - np.expm1(grid.ravel()) * (1.0 / rc_f - 1.0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        tau, _ = sh.region2_batch(mat, x, 1.0 / rc_f, rtol)
-        a_m, b_m = sh.region3_batch(mat, x, np.log(r_m / (rc_f * np.exp(tau))), rtol)
+        tau, _ = sh.region2_batch(mat, x, 1.0 / rc_f, rtol_f)
+        a_m, b_m = sh.region3_batch(mat, x, np.log(r_m / (rc_f * np.exp(tau))), rtol_f)
         Tf = mat.T_radial(a_m, b_m)
     Y = np.log1p(-np.minimum(Tf / tmax_f, 1.0 - 1e-16)).reshape(uniq.size, FAMILY_N)
     z0, slope = np.full(rc.size, np.nan), np.full(rc.size, np.nan)
@@ -144,16 +150,14 @@ def equilibrium_batch(mat, rc, T, r_m, rtol):
     tau_c = np.full_like(rc, np.nan)
     N_c = np.full_like(rc, np.nan)
     # near T_max mu_c ~ -ln(1/r_c - q)/pi amplifies errors in q by ~T_max/(T_max - T):
-    # solve those elements with a tighter tolerance (buckets of powers of ten)
+    # those elements get a tighter tolerance (powers of ten), all in one solve
     with np.errstate(divide="ignore", invalid="ignore"):
         scale = np.clip(3.0 * (tmax - T) / tmax, 1e-4, 1.0)
     bucket = np.floor(np.log10(np.where(np.isfinite(scale), scale, 1.0)))
-    run = ok & (T > 0)
-    for b in np.unique(bucket[run]):
-        sel = np.flatnonzero(run & (bucket == b))
-        q[sel], tau_c[sel], N_c[sel] = _solve_q(
-            mat, rc[sel], T[sel], L[sel], tmax[sel], r_m, rtol * 10.0**b
-        )
+    run = np.flatnonzero(ok & (T > 0))
+    if run.size:
+        rt = np.array([rtol * 10.0**b for b in range(-4, 1)])[bucket[run].astype(int) + 4]
+        q[run], tau_c[run], N_c[run] = _solve_q(mat, rc[run], T[run], L[run], tmax[run], r_m, rt)
     rest = ok & (T == 0)
     if rest.any():
         tau_c[rest], N_c[rest] = sh.region2_batch(mat, np.ones(rest.sum()), L[rest], rtol)

@@ -92,3 +92,25 @@ def test_batch_elements_each_meet_the_tolerance_and_a_nan_stays_alone():
     assert D.counts()["batch_integrations"] == c0["batch_integrations"] + 1
     assert np.allclose(y[0][:4], np.sin(omega[:4]), rtol=0, atol=2e-8)
     assert np.isnan(y[0][4]) and np.isnan(y[1][4])
+
+
+def test_batch_tolerances_per_element_equal_one_batch_per_tolerance():
+    """An element with its own rtol/atol gets exactly what a batch at that tolerance gives
+    it (equilibrium_batch solves its near-T_max elements tighter in the same batch)."""
+    omega = np.array([0.5, 1.0, 4.0, 20.0, 3.0, 7.0])
+    rtol = np.array([1e-6, 1e-9, 1e-12, 1e-6, 1e-9, 1e-12])
+
+    def f(s, y, p):
+        (w,) = p
+        return (w * y[1], -w * y[0])
+
+    y = D.solve_batch(f, (np.zeros(6), np.ones(6)), rtol, 1e-3 * rtol, params=(omega,))
+    for r in np.unique(rtol):
+        sel = rtol == r
+        alone = D.solve_batch(
+            f, (np.zeros(sel.sum()), np.ones(sel.sum())), r, 1e-3 * r, params=(omega[sel],)
+        )
+        for a, b in zip(y, alone, strict=True):
+            assert np.array_equal(a[sel], b)
+    tight = np.abs(y[0] - np.sin(omega))
+    assert tight[2] < tight[0] and tight[5] < tight[3]  # the tighter tolerance is met more closely
