@@ -152,6 +152,8 @@ def _rh_plan(material, T_ext, r_m, n, lo, grid):
     return r_c, end
 
 
+LOOK_AHEAD = 2  # rounds of refinement evaluated per batch solve (see refine_many)
+
 # curves solved once per run of the figures (see shared_curves); None: not sharing
 _SHARED: dict | None = None
 
@@ -210,9 +212,15 @@ def refine(x, ys, f, *, scales, tol=1.5e-3, rounds=7):
     return refine_many([(x, ys)], lambda xms: [f(xms[0])], scales=scales, tol=tol, rounds=rounds)[0]
 
 
-def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7):
+def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7, ahead=LOOK_AHEAD):
     """:func:`refine` on several curves at once: each round evaluates the midpoints of
     all of them in one call, ``f([xm, ...]) -> [(list of ndarray, ok), ...]``.
+
+    A batch solve costs about the same for a few points as for hundreds, so each call
+    also evaluates, for every segment it tests, the midpoints its halves would need in
+    the next ``ahead - 1`` rounds: the rounds then run on those values, and the curves
+    are the same, point for point, as with one call a round (the points are solved
+    independently), in about ``rounds / ahead`` calls.
 
     Parameters
     ----------
@@ -222,6 +230,8 @@ def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7):
         The curves at new abscissae, one entry per curve.
     scales, tol, rounds
         As for :func:`refine`.
+    ahead : int
+        Rounds evaluated per call (1: only the midpoints of the round).
 
     Returns
     -------
@@ -231,12 +241,17 @@ def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7):
     xs = [np.asarray(x, float) for x, _ in curves]
     yss = [[np.asarray(y, float) for y in ys] for _, ys in curves]
     todo = [np.ones(max(x.size - 1, 0), bool) for x in xs]
-    for _ in range(rounds):
+    known: list[dict] = [{} for _ in curves]  # per curve: x -> (values, ok)
+    for r in range(rounds):
         idx = [np.flatnonzero(t) for t in todo]
         if not any(i.size for i in idx):
             break
         xms = [0.5 * (x[i] + x[i + 1]) for x, i in zip(xs, idx, strict=True)]
-        for c, (xm, (ym, ok)) in enumerate(zip(xms, f(xms), strict=True)):
+        _fetch(f, xs, idx, known, min(ahead, rounds - r))
+        for c, xm in enumerate(xms):
+            got = [known[c][v] for v in xm.tolist()]
+            ym = [np.array([g[0][j] for g in got], float) for j in range(len(yss[c]))]
+            ok = np.array([g[1] for g in got], bool)
             i, x, ys = idx[c], xs[c], yss[c]
             dev = np.zeros(xm.size)
             for y, m, sc in zip(ys, ym, scales, strict=True):
@@ -249,6 +264,30 @@ def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7):
             xs[c], yss[c] = x[order], [y[order] for y in ys]
             todo[c] = np.isin(xs[c][:-1], bad) | np.isin(xs[c][1:], bad)
     return list(zip(xs, yss, strict=True))
+
+
+def _fetch(f, xs, idx, known, depth):
+    """Evaluate (one call of ``f``) the midpoints of the segments ``idx`` of ``xs`` not yet
+    ``known``, with the midpoints of their halves down to ``depth`` levels, computed as
+    :func:`refine_many` would compute them."""
+    want = []
+    for x, i, kn in zip(xs, idx, known, strict=True):
+        a, b = x[i], x[i + 1]
+        new = np.array([v not in kn for v in (0.5 * (a + b)).tolist()], bool)
+        level, pts = [(a[new], b[new])], []
+        for _ in range(depth):
+            nxt = []
+            for lo, hi in level:
+                m = 0.5 * (lo + hi)
+                pts.append(m)
+                nxt += [(lo, m), (m, hi)]
+            level = nxt
+        want.append(np.unique(np.concatenate(pts)) if pts else np.zeros(0))
+    if not any(w.size for w in want):
+        return
+    for w, kn, (ys, ok) in zip(want, known, f(want), strict=True):
+        for j, v in enumerate(w.tolist()):
+            kn[v] = ([y[j] for y in ys], bool(ok[j]))
 
 
 def _mu_rest(material, r_c, r_m):
