@@ -177,7 +177,12 @@ def _cmd_figures(args) -> int:
         print(f"ctrt-sim: error: figure {name}: {err}", file=sys.stderr)
 
     t0 = time.perf_counter()
-    paths = make_figures(Path(args.out), log=lambda p: print(p, flush=True), on_error=on_error)
+    paths = make_figures(
+        Path(args.out),
+        log=lambda p: print(p, flush=True),
+        on_error=on_error,
+        workers=args.workers or os.cpu_count() or 1,
+    )
     print(f"{len(paths)} figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 1 if failed else 0
 
@@ -312,6 +317,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     f = sub.add_parser("figures", help="reproduce the paper's figures (and more) as PNG")
     f.add_argument("--out", default="outputs/figures", help="default outputs/figures")
+    f.add_argument(
+        "--workers", type=_processes, default=None, help="local processes (default: all cores)"
+    )
     f.set_defaults(func=_cmd_figures)
     b = sub.add_parser("bench", help="work-precision study: what accuracy costs in time")
     b.add_argument("--quick", action="store_true", help="a shorter run (about a minute)")
@@ -322,7 +330,9 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", default=None, help="output folder (default outputs/STEM)")
     w.add_argument("--executor", choices=["local", "dask"], default="local")
     w.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
-    w.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
+    w.add_argument(
+        "--workers", type=_processes, default=None, help="local processes (default: all cores)"
+    )
     w.set_defaults(func=_cmd_sweep)
     g = sub.add_parser("design", help="which stretch makes the trick work, with uncertain inputs")
     g.add_argument("design", help="design file (TOML), or the name of a shipped design")
@@ -330,10 +340,21 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--executor", choices=["local", "dask"], default="local")
     g.add_argument("--address", default=None, help="Dask scheduler address (with --executor dask)")
     g.add_argument(
-        "--workers", type=int, default=None, help="local processes (default 1: this process)"
+        "--workers", type=_processes, default=None, help="local processes (default 1: this process)"
     )
     g.set_defaults(func=_cmd_design)
     return p
+
+
+def _processes(text: str) -> int:
+    """``--workers``: a whole number of processes, at least 1."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of processes (1 or more)")
+    return n
 
 
 class _Reader(io.TextIOBase):

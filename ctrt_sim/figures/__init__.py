@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..errors import CtrtError
 from ..output._mpl import freeze_layout
-from ..output.writers import save_figure
+from ..output.writers import atomic_write
 from ._draw import figure, plot_validity
 from .curves import (
     crossings,
@@ -65,6 +65,7 @@ from .runaway import build_runaway, runaway_data
 __all__ = [
     "FIGURES",
     "crossings",
+    "figure_groups",
     "figure",
     "fold_end",
     "make_figures",
@@ -98,11 +99,88 @@ FIGURES = {
 }
 
 
-def make_figures(out, names=None, log=None, on_error=None) -> list[Path]:
+# data functions that share solved curves (see shared_curves): made in one process
+TOGETHER = ((fig06_data, fig17_data, materials_rh_data),)
+# the slowest data sets, started first on a pool so that its workers end together
+SLOW_FIRST = (runaway_data, materials_release_data)
+
+
+def figure_groups(names=None) -> list[list[str]]:
+    """The figures ``names`` (default: all of :data:`FIGURES`) in groups made in one
+    process each: the figures of one data function, and those of data functions that
+    share curves (:data:`TOGETHER`), so that no data set is solved twice. The groups of
+    :data:`SLOW_FIRST` come first, the rest in the order of :data:`FIGURES`.
+
+    Parameters
+    ----------
+    names : list of str, optional
+        Keys of :data:`FIGURES`.
+
+    Returns
+    -------
+    list of list of str
+    """
+    home = {fn: fns[0] for fns in TOGETHER for fn in fns}
+    groups: dict = {}
+    for name in names or FIGURES:
+        data_fn = FIGURES[name][0]
+        groups.setdefault(home.get(data_fn, data_fn), []).append(name)
+    rank = {fn: k for k, fn in enumerate(SLOW_FIRST)}
+    order = sorted(groups, key=lambda fn: rank.get(fn, len(rank)))  # stable: FIGURES order
+    return [groups[fn] for fn in order]
+
+
+def render_group(names):
+    """Make the figures ``names`` in this process, each data set solved once: yields
+    ``(name, png bytes, None)``, or ``(name, None, error)`` for a figure whose model
+    failed (:class:`CtrtError`). Each figure is laid out once and drawn once.
+
+    Parameters
+    ----------
+    names : list of str
+        Keys of :data:`FIGURES`.
+
+    Yields
+    ------
+    tuple
+    """
+    import io
+
+    cache: dict = {}
+    with shared_curves():  # a curve two figures draw is solved once
+        for name in names:
+            data_fn, build_fn = FIGURES[name]
+            try:
+                if data_fn not in cache:
+                    cache[data_fn] = data_fn()
+                fig = build_fn(cache[data_fn])
+                freeze_layout(fig, DPI)
+                buf = io.BytesIO()
+                fig.savefig(buf, format="png", dpi=DPI)
+            except CtrtError as err:
+                yield name, None, err
+                continue
+            yield name, buf.getvalue(), None
+
+
+def _render_list(names):
+    """:func:`render_group` as a list (a pool's task)."""
+    return list(render_group(names))
+
+
+def _ignore_sigint():
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+
+
+def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> list[Path]:
     """Write the figures ``names`` (default: all of :data:`FIGURES`) as ``out/NAME.png``;
-    returns the paths written. Data shared by several figures is computed once (the
-    figures of one data function, and the curves two data functions both draw), and
-    each figure is laid out once and drawn once, when it is saved.
+    returns the paths written, in the order of ``names``. Data shared by several figures
+    is computed once (the figures of one data function, and the curves two data
+    functions both draw), and each figure is laid out once and drawn once, when it is
+    saved. With ``workers > 1`` the groups of :func:`figure_groups` are made on a process
+    pool; the files are the same, byte for byte.
 
     A model failure (:class:`CtrtError`) in one figure is passed to ``on_error(name,
     err)`` and the others are still made; without ``on_error`` it is raised.
@@ -117,6 +195,8 @@ def make_figures(out, names=None, log=None, on_error=None) -> list[Path]:
         ``log(path)`` after each file.
     on_error : callable, optional
         ``on_error(name, err)``.
+    workers : int
+        Processes (1: all in this one).
 
     Returns
     -------
@@ -124,23 +204,44 @@ def make_figures(out, names=None, log=None, on_error=None) -> list[Path]:
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    cache: dict = {}
+    names = list(names or FIGURES)
+    groups = figure_groups(names)
     written = []
-    with shared_curves():  # a curve two figures draw is solved once
-        for name in names or FIGURES:
-            data_fn, build_fn = FIGURES[name]
-            try:
-                if data_fn not in cache:
-                    cache[data_fn] = data_fn()
-                fig = build_fn(cache[data_fn])
-                freeze_layout(fig, DPI)
-                p = save_figure(fig, out / f"{name}.png", dpi=DPI)
-            except CtrtError as err:
-                if on_error is None:
-                    raise
-                on_error(name, err)
-                continue
-            written.append(p)
-            if log:
-                log(p)
+
+    def keep(name, png, err):
+        if err is not None:
+            if on_error is None:
+                raise err
+            on_error(name, err)
+            return
+        p = atomic_write(out / f"{name}.png", lambda f: Path(f).write_bytes(png))
+        written.append(p)
+        if log:
+            log(p)
+
+    if workers <= 1 or len(groups) <= 1:
+        for item in render_group(names):
+            keep(*item)
+        return written
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
+    pool = ProcessPoolExecutor(
+        min(workers, len(groups)), mp_context=ctx, initializer=_ignore_sigint
+    )
+    try:
+        futs = {tuple(g): pool.submit(_render_list, g) for g in groups}
+        made: dict = {}
+        for name in names:  # written in the order asked, each as soon as it is made
+            if name not in made:
+                group = next(g for g in futs if name in g)
+                made.update((n, (png, err)) for n, png, err in futs[group].result())
+            keep(name, *made.pop(name))
+    except BaseException:
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            proc.terminate()  # now, not after their figures are made
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
     return written
