@@ -341,28 +341,44 @@ class InvariantMaterial(Material):
         return self.psi(*self.invariants(a, b))
 
     def derivs(self, a, b):
+        """``W_1, W_2, W_11, W_12`` by the chain rule through ``I1, I2``.
+
+        With ``c = l3^2 = 1/(a^2 b^2)``: ``I1 = a^2 + b^2 + c``, ``I2 = 1/a^2 + 1/b^2 +
+        a^2 b^2``; ``I1_a = 2 (a - c/a)``, ``I2_a = 2 (a b^2 - 1/a^3)``, ``I1_aa = 2 + 6 c/a^2``,
+        ``I1_ab = 4 c/(a b)``, ``I2_aa = 6/a^4 + 2 b^2``, ``I2_ab = 4 a b`` (``b`` alike), and
+        ``W_1 = psi_1 I1_a + psi_2 I2_a``, ``W_11 = psi_11 I1_a^2 + 2 psi_12 I1_a I2_a +
+        psi_22 I2_a^2 + psi_1 I1_aa + psi_2 I2_aa``, ``W_12`` alike. A derivative of ``psi``
+        that is a plain zero (Mooney-Rivlin's second ones, Gent's ``psi_2``) drops its
+        terms: this runs at every step of every integration.
+        """
+        aa, bb = a * a, b * b
         ia, ib = 1.0 / a, 1.0 / b
         ia2, ib2 = ia * ia, ib * ib
-        I1 = a * a + b * b + ia2 * ib2
-        I2 = ia2 + ib2 + a * a * b * b
-        p1, p2, p11, p12, p22 = self.psi_derivs(I1, I2)
-        # dI/da, dI/db and the mixed/second derivatives needed by the E-L equation.
-        I1a = 2.0 * a - 2.0 * ia2 * ia * ib2
-        I1b = 2.0 * b - 2.0 * ia2 * ib2 * ib
-        I2a = -2.0 * ia2 * ia + 2.0 * a * b * b
-        I2b = -2.0 * ib2 * ib + 2.0 * a * a * b
-        I1aa = 2.0 + 6.0 * ia2 * ia2 * ib2
-        I1ab = 4.0 * ia2 * ia * ib2 * ib
-        I2aa = 6.0 * ia2 * ia2 + 2.0 * b * b
-        I2ab = 4.0 * a * b
-        W1 = p1 * I1a + p2 * I2a
-        W2 = p1 * I1b + p2 * I2b
-        W11 = p11 * I1a * I1a + 2.0 * p12 * I1a * I2a + p22 * I2a * I2a + p1 * I1aa + p2 * I2aa
-        W12 = (
-            p11 * I1a * I1b
-            + p12 * (I1a * I2b + I2a * I1b)
-            + p22 * I2a * I2b
-            + p1 * I1ab
-            + p2 * I2ab
-        )
+        c = ia2 * ib2
+        p1, p2, p11, p12, p22 = self.psi_derivs(aa + bb + c, ia2 + ib2 + aa * bb)
+        ca, cb = c * ia, c * ib
+        I1a, I1b = 2.0 * (a - ca), 2.0 * (b - cb)
+        W1, W2 = p1 * I1a, p1 * I1b
+        W11 = p1 * (2.0 + 6.0 * c * ia2)
+        W12 = p1 * (4.0 * ca * ib)
+        if not _zero(p11):
+            W11 = W11 + p11 * I1a * I1a
+            W12 = W12 + p11 * I1a * I1b
+        if _zero(p2) and _zero(p12) and _zero(p22):
+            return W1, W2, W11, W12
+        I2a, I2b = 2.0 * (a * bb - ia2 * ia), 2.0 * (aa * b - ib2 * ib)
+        W1, W2 = W1 + p2 * I2a, W2 + p2 * I2b
+        W11 = W11 + p2 * (6.0 * ia2 * ia2 + 2.0 * bb)
+        W12 = W12 + p2 * (4.0 * a * b)
+        if not _zero(p12):
+            W11 = W11 + 2.0 * p12 * I1a * I2a
+            W12 = W12 + p12 * (I1a * I2b + I2a * I1b)
+        if not _zero(p22):
+            W11 = W11 + p22 * I2a * I2a
+            W12 = W12 + p22 * I2a * I2b
         return W1, W2, W11, W12
+
+
+def _zero(p) -> bool:
+    """Whether a derivative of ``psi`` is a plain number equal to zero (not an array)."""
+    return isinstance(p, (int, float)) and p == 0
