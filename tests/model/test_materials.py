@@ -1,14 +1,39 @@
 """Strain energies (paper Eqs. 1, 5, 21): derivatives, the small-strain limit, the
 tension-free stretch at the hole."""
 
+import numpy as np
 import pytest
 
 from ctrt_sim.model import materials as mm
+from ctrt_sim.model.material import InvariantMaterial
 
 
-@pytest.mark.parametrize(
-    "mat", [mm.Hookean(), mm.NeoHookean(), mm.MooneyRivlin(0.3), mm.Gent(20.0)], ids=repr
-)
+class _Coupled(InvariantMaterial):
+    """Every derivative of psi(I1, I2) non-zero: the chain rule's every term is used."""
+
+    name = "coupled-test"
+
+    def psi(self, I1, I2):  # noqa: N803
+        x, y = I1 - 3.0, I2 - 3.0
+        return 0.4 * x + 0.1 * y + 0.05 * x * x + 0.03 * x * y + 0.02 * y * y
+
+    def psi_derivs(self, I1, I2):  # noqa: N803
+        x, y = I1 - 3.0, I2 - 3.0
+        return 0.4 + 0.1 * x + 0.03 * y, 0.1 + 0.03 * x + 0.04 * y, 0.1, 0.03, 0.04
+
+
+MATERIALS = [mm.Hookean(), mm.NeoHookean(), mm.MooneyRivlin(0.3), mm.Gent(20.0), _Coupled()]
+
+
+@pytest.mark.parametrize("mat", MATERIALS, ids=repr)
+def test_arrays_give_the_floats_derivatives(mat):
+    a, b = np.array([1.3, 0.7, 1.0, 2.0]), np.array([0.8, 1.6, 1.0, 2.0])
+    for k, v in enumerate(mat.derivs(a, b)):
+        want = [mat.derivs(float(x), float(y))[k] for x, y in zip(a, b, strict=True)]
+        assert np.allclose(v, want, rtol=1e-13, atol=1e-15)
+
+
+@pytest.mark.parametrize("mat", MATERIALS, ids=repr)
 def test_material_derivatives_match_finite_differences(mat):
     for a, b in [(1.3, 0.8), (0.7, 1.6), (1.0, 1.0), (2.0, 2.0)]:
         h = 1e-5
