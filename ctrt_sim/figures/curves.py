@@ -212,7 +212,7 @@ def refine(x, ys, f, *, scales, tol=1.5e-3, rounds=7):
     return refine_many([(x, ys)], lambda xms: [f(xms[0])], scales=scales, tol=tol, rounds=rounds)[0]
 
 
-def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7, ahead=LOOK_AHEAD):
+def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7, ahead=LOOK_AHEAD, known=None):
     """:func:`refine` on several curves at once: each round evaluates the midpoints of
     all of them in one call, ``f([xm, ...]) -> [(list of ndarray, ok), ...]``.
 
@@ -232,6 +232,9 @@ def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7, ahead=LOOK_AHEAD):
         As for :func:`refine`.
     ahead : int
         Rounds evaluated per call (1: only the midpoints of the round).
+    known : list of dict, optional
+        Per curve, values already solved (``x -> (values, ok)``, as :func:`prefetch`
+        leaves them): the rounds use them instead of solving again.
 
     Returns
     -------
@@ -241,7 +244,7 @@ def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7, ahead=LOOK_AHEAD):
     xs = [np.asarray(x, float) for x, _ in curves]
     yss = [[np.asarray(y, float) for y in ys] for _, ys in curves]
     todo = [np.ones(max(x.size - 1, 0), bool) for x in xs]
-    known: list[dict] = [{} for _ in curves]  # per curve: x -> (values, ok)
+    known = known if known is not None else [{} for _ in curves]  # x -> (values, ok)
     for r in range(rounds):
         idx = [np.flatnonzero(t) for t in todo]
         if not any(i.size for i in idx):
@@ -249,9 +252,7 @@ def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7, ahead=LOOK_AHEAD):
         xms = [0.5 * (x[i] + x[i + 1]) for x, i in zip(xs, idx, strict=True)]
         _fetch(f, xs, idx, known, min(ahead, rounds - r))
         for c, xm in enumerate(xms):
-            got = [known[c][v] for v in xm.tolist()]
-            ym = [np.array([g[0][j] for g in got], float) for j in range(len(yss[c]))]
-            ok = np.array([g[1] for g in got], bool)
+            ym, ok = _known_values(known[c], xm, len(yss[c]))
             i, x, ys = idx[c], xs[c], yss[c]
             dev = np.zeros(xm.size)
             for y, m, sc in zip(ys, ym, scales, strict=True):
@@ -266,12 +267,43 @@ def refine_many(curves, f, *, scales, tol=1.5e-3, rounds=7, ahead=LOOK_AHEAD):
     return list(zip(xs, yss, strict=True))
 
 
-def _fetch(f, xs, idx, known, depth):
+def _known_values(known, x, n=2):
+    """``(list of n arrays, ok)`` at the abscissae ``x`` from the solved values ``known``
+    (``x -> (values, ok)``)."""
+    got = [known[v] for v in np.asarray(x, float).tolist()]
+    ys = [np.array([g[0][j] for g in got], float) for j in range(n)]
+    return ys, np.array([g[1] for g in got], bool)
+
+
+def prefetch(f, points, xs, known, depth=LOOK_AHEAD):
+    """Solve, in one call of ``f``, the abscissae ``points`` (per curve) and, ahead of
+    time, the first ``depth`` rounds of :func:`refine_many` on the curves that will have
+    the abscissae ``xs``; the values go into ``known`` (per curve, ``x -> (values,
+    ok)``), for ``refine_many(..., known=known)``. A guess of ``xs`` that turns out wrong
+    (a point left out) costs a call later, never a wrong value.
+
+    Parameters
+    ----------
+    f : callable
+        As for :func:`refine_many`.
+    points, xs : list of ndarray
+        Per curve: abscissae to solve now, and those the curve will start from.
+    known : list of dict
+        Filled in.
+    depth : int
+        Rounds solved ahead.
+    """
+    xs = [np.sort(np.asarray(x, float)) for x in xs]
+    idx = [np.arange(max(x.size - 1, 0)) for x in xs]
+    _fetch(f, xs, idx, known, depth, also=points)
+
+
+def _fetch(f, xs, idx, known, depth, also=None):
     """Evaluate (one call of ``f``) the midpoints of the segments ``idx`` of ``xs`` not yet
     ``known``, with the midpoints of their halves down to ``depth`` levels, computed as
-    :func:`refine_many` would compute them."""
+    :func:`refine_many` would compute them (and the points ``also``, per curve)."""
     want = []
-    for x, i, kn in zip(xs, idx, known, strict=True):
+    for c, (x, i, kn) in enumerate(zip(xs, idx, known, strict=True)):
         a, b = x[i], x[i + 1]
         new = np.array([v not in kn for v in (0.5 * (a + b)).tolist()], bool)
         level, pts = [(a[new], b[new])], []
@@ -282,6 +314,8 @@ def _fetch(f, xs, idx, known, depth):
                 pts.append(m)
                 nxt += [(lo, m), (m, hi)]
             level = nxt
+        if also is not None:
+            pts.append(np.asarray(also[c], float))
         want.append(np.unique(np.concatenate(pts)) if pts else np.zeros(0))
     if not any(w.size for w in want):
         return
@@ -378,9 +412,15 @@ def release_loci(material, mus, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99, tol
             )
             for k, m in enumerate(todo)
         ]
-        extra = _loci_at(material, todo, r_m)([st[2] for st in starts])
+        f = _loci_at(material, todo, r_m)
+        # the points near the ends, and the first rounds of refinement of the curves they
+        # will be part of, in one solve
+        known = [{} for _ in todo]
+        guess = [np.concatenate([st[0][0], st[2], st[1]]) for st in starts]
+        prefetch(f, [st[2] for st in starts], guess, known)
+        extra = [_known_values(kn, st[2]) for kn, st in zip(known, starts, strict=True)]
         curves = [_locus_join(material, r_m, st, ex) for st, ex in zip(starts, extra, strict=True)]
-        refined = refine_many(curves, _loci_at(material, todo, r_m), scales=[0.45, 1.0], tol=tol)
+        refined = refine_many(curves, f, scales=[0.45, 1.0], tol=tol, known=known)
         for m, st, (x_all, (T_all, R_all)) in zip(todo, starts, refined, strict=True):
             memo[(key, m)] = dict(mu=m, r_c=x_all, R_h=R_all, T_release=T_all, ends=st[1])
     return [memo[(key, float(m))] for m in mus]
