@@ -168,7 +168,7 @@ def _cmd_scenes(args) -> int:
 
 def _cmd_figures(args) -> int:
     """Write the figure set; 1 if a figure could not be made (the others are still written)."""
-    from .figures import make_figures
+    from .figures import FIGURES, make_figures
 
     failed = []
 
@@ -177,12 +177,23 @@ def _cmd_figures(args) -> int:
         print(f"ctrt-sim: error: figure {name}: {err}", file=sys.stderr)
 
     t0 = time.perf_counter()
-    paths = make_figures(
-        Path(args.out),
-        log=lambda p: print(p, flush=True),
-        on_error=on_error,
-        workers=args.workers or os.cpu_count() or 1,
-    )
+    done = []
+
+    def log(p):
+        done.append(p)
+        print(p, flush=True)
+
+    try:
+        paths = make_figures(
+            Path(args.out), log=log, on_error=on_error, workers=args.workers or os.cpu_count() or 1
+        )
+    except KeyboardInterrupt:
+        print(
+            f"ctrt-sim: interrupted: {len(done)} of {len(FIGURES)} figures written, each whole "
+            f"(in {args.out})",
+            file=sys.stderr,
+        )
+        return 130
     print(f"{len(paths)} figures in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 1 if failed else 0
 

@@ -376,3 +376,27 @@ def test_bar_on_a_real_terminal(tmp_path):
     shown = text.decode().replace("\r\n", "\n")
     assert "gentle push, no release: [" in shown and "250/250 steps" in shown
     assert "251/" not in shown and "done" in shown
+
+
+@pytest.mark.slow
+def test_an_interrupt_of_the_figure_pool_keeps_whole_files_and_stops_the_workers(tmp_path):
+    out = tmp_path / "F"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ctrt_sim", "figures", "--workers", "2", "--out", str(out)],
+        cwd=tmp_path,
+        env=ENV,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout.readline().strip().endswith(".png")  # the first figure is written
+    proc.send_signal(signal.SIGINT)
+    so, se = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "Traceback" not in se
+    (line,) = se.strip().splitlines()
+    n = len(list(out.iterdir()))
+    assert line == f"ctrt-sim: interrupted: {n} of 16 figures written, each whole (in {out})"
+    assert 1 <= n < 16
+    for p in out.iterdir():  # no temporary left, every PNG whole
+        data = p.read_bytes()
+        assert p.suffix == ".png" and data[:8] == b"\x89PNG\r\n\x1a\n" and data[-8:-4] == b"IEND"
