@@ -167,38 +167,85 @@ def release_map(r_c, mu_s, *, material="neo-hookean", r_m: float = 1.2, rtol: fl
 
 
 def _columns(model, params, cols, spec):
-    """One task of a parallel map: ``release_map`` on the r_c columns ``cols`` (indices),
-    with the unit columns, and the text of its map.csv cells (formatted here, in the
-    worker, so that the writing is shared out too)."""
+    """One task of a parallel map: ``release_map`` on the r_c columns ``cols`` (indices,
+    contiguous), with the unit columns, and its map.csv lines, formatted here, in the
+    worker, so that the writing is shared out too: one text per ``mu_s`` row (that
+    row's lines for these columns, each ended by ``CRLF``)."""
     t = time.perf_counter()
     mat = get_material(model, **params)
     rc = [spec.r_c[j] for j in cols]
     d = _with_units(release_map(rc, spec.mu_s, material=mat, r_m=spec.r_m, rtol=spec.rtol), spec)
-    texts = {k: _texts(d[k]).reshape(d["r_c"].shape) for k in CSV_KEYS if k in d}
-    return d, texts, time.perf_counter() - t
+    return d, _csv_row_texts(repr(mat), d), time.perf_counter() - t
 
 
-def _solve_parallel(spec: MapSpec, workers: int) -> dict:
-    """``{(model, params) index: (data, seconds, csv rows)}``: every material's columns
-    split into ``workers`` interleaved sets (small r_c, the costly columns, spread
-    evenly) and solved on a process pool, which also formats the cells; a material's
-    rows are joined here while the pool solves the next. Elements are solved
-    independently, so the result equals the serial one exactly."""
+# map points per task of a local pool, at the least: a batch solve has a large fixed cost
+# whatever its size (0.2-0.5 s for 10 points as for 10,000), so a small map goes out
+# one material a task; from about this size up, splitting a material costs next to nothing
+LOCAL_CHUNK_POINTS = 30_000
+LOCAL_TASKS_PER_WORKER = 8  # ... and at most this many tasks per worker (a huge map)
+
+
+def local_chunks(spec: MapSpec, workers: int) -> list[tuple[int, list[int]]]:
+    """The map's tasks on a local pool: ``(material index, r_c column indices)``, each
+    material's columns in the same number of contiguous blocks, of at least
+    :data:`LOCAL_CHUNK_POINTS` points (a map of up to twice that many points a material:
+    one block), at most :data:`LOCAL_TASKS_PER_WORKER` tasks per worker. Ordered block by
+    block across the materials, small ``r_c`` (the costlier columns) first, so that the
+    pool takes the large tasks first and ends on small ones.
+
+    Parameters
+    ----------
+    spec : MapSpec
+        The map.
+    workers : int
+        The pool's processes.
+
+    Returns
+    -------
+    list of tuple
+    """
+    n, n_mu, n_mat = len(spec.r_c), max(len(spec.mu_s), 1), len(spec.materials)
+    most = math.ceil(LOCAL_TASKS_PER_WORKER * max(workers, 1) / max(n_mat, 1))
+    k = max(1, min(n, n * n_mu // LOCAL_CHUNK_POINTS, most))
+    cuts = [j * n // k for j in range(k + 1)]
+    return [(i, list(range(cuts[j], cuts[j + 1]))) for j in range(k) for i in range(n_mat)]
+
+
+def _solve_parallel(spec: MapSpec, workers: int, meanwhile=None) -> dict:
+    """``{(model, params) index: (data, seconds, csv rows)}``: the tasks of
+    :func:`local_chunks` solved on a pool of ``workers`` processes, which also format
+    the cells; ``meanwhile()`` is called here once they are handed out, then a
+    material's rows are joined as soon as its last task is in. Elements are solved
+    independently, so the result equals the serial one exactly.
+
+    The pool's processes are forks of a server that has imported the solvers once
+    (``forkserver``, where there is one); Ctrl-C (or SIGTERM) stops them at once."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    n = len(spec.r_c)
-    chunks = [list(range(j, n, workers)) for j in range(min(workers, n))]
+    from .executors import _terminate, _worker_init
+
+    chunks = local_chunks(spec, workers)
     ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
-    out = {}
-    with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
-        futs = {
-            (i, k): pool.submit(_columns, model, params, cols, spec)
-            for i, (model, params) in enumerate(spec.materials)
-            for k, cols in enumerate(chunks)
-        }
-        for i in range(len(spec.materials)):
-            out[i] = _join(spec, i, [futs[(i, k)].result() for k in range(len(chunks))], chunks)
+    if ctx.get_start_method() == "forkserver":
+        ctx.set_forkserver_preload(["__main__", __name__])  # (if it is not running yet)
+    want: dict[int, list] = {i: [] for i in range(len(spec.materials))}
+    futs: dict[int, list] = {i: [] for i in want}
+    pool = ProcessPoolExecutor(min(workers, len(chunks)), mp_context=ctx, initializer=_worker_init)
+    done = False
+    try:
+        for i, cols in chunks:  # in this order the pool takes them
+            want[i].append(cols)
+            futs[i].append(pool.submit(_columns, *spec.materials[i], cols, spec))
+        if meanwhile is not None:
+            meanwhile()
+        out = {i: _join(spec, i, [f.result() for f in futs[i]], want[i]) for i in want}
+        done = True
+    except BaseException:
+        _terminate(pool)  # an interrupt or a failed task: stop the other tasks now
+        raise
+    finally:
+        pool.shutdown(wait=done, cancel_futures=True)
     return out
 
 
@@ -227,22 +274,24 @@ def _chunk_error(spec, i, cols, why) -> MapChunkError:
 
 
 def _join(spec, i, parts, chunks):
-    """Material ``i``'s ``(data, seconds, csv rows)`` from its solved column sets
-    ``parts`` (results of :func:`_columns` for the column index lists ``chunks``).
+    """Material ``i``'s ``(data, seconds, csv rows)`` from its solved column blocks
+    ``parts`` (results of :func:`_columns` for the contiguous column index lists
+    ``chunks``, in any order).
 
     Raises :class:`MapChunkError` when a cell is left without an outcome (a chunk
     missing or short): a map is whole or not written, never a hole of NaNs."""
     n = len(spec.r_c)
     if not parts:
         raise _chunk_error(spec, i, range(n), "has cells without a result")
-    data, texts = (_merge([p[m] for p in parts], chunks, n) for m in (0, 1))
+    data = _merge([p[0] for p in parts], chunks, n)
     bad = ~np.isin(data["outcome"], OUTCOMES).all(axis=0)
     if bad.any():
         cols = np.flatnonzero(bad)
         run = cols[: 1 + int(np.argmax(np.append(np.diff(cols) != 1, True)))]
         raise _chunk_error(spec, i, run.tolist(), "has cells without a result")
-    label = material_label(*spec.materials[i])
-    return data, sum(p[2] for p in parts), _csv_rows(label, data, texts)
+    rows = [parts[k][1] for k in sorted(range(len(chunks)), key=lambda k: chunks[k][0])]
+    text = "".join(t for row in zip(*rows, strict=True) for t in row)  # row by row
+    return data, sum(p[2] for p in parts), text
 
 
 # map points per task on Dask (under a second of solving), kept below 16,384 so that the
@@ -339,7 +388,9 @@ def _with_units(d, spec):
     return d
 
 
-def compute_map(spec: MapSpec, workers: int | None = None, *, client=None, solve=None) -> MapResult:
+def compute_map(
+    spec: MapSpec, workers: int | None = None, *, client=None, solve=None, meanwhile=None
+) -> MapResult:
     """Solve the map for every material of ``spec``.
 
     Parameters
@@ -357,6 +408,10 @@ def compute_map(spec: MapSpec, workers: int | None = None, *, client=None, solve
     solve : callable, optional
         The task run for a chunk on the cluster, ``solve(model, params, cols, spec)``
         (default: the map's own; another one is for tests).
+    meanwhile : callable, optional
+        Called once, with no arguments, while a local pool solves (work of this process
+        that does not need the map, such as importing what plots it); not called
+        otherwise.
 
     Returns
     -------
@@ -381,7 +436,7 @@ def compute_map(spec: MapSpec, workers: int | None = None, *, client=None, solve
         res.workers, res.executor = cluster_threads(client), "dask"
         solved = _solve_dask(spec, client, solve or _columns)
     else:
-        solved = _solve_parallel(spec, workers) if parallel else {}
+        solved = _solve_parallel(spec, workers, meanwhile) if parallel else {}
         res.workers = workers if parallel else 1
     for i, (model, params) in enumerate(spec.materials):
         mat = get_material(model, **params)
@@ -462,19 +517,26 @@ def map_csv_text(res: MapResult) -> str:
     return "".join(parts)
 
 
-def _csv_rows(label, d, texts=None) -> str:
-    """The rows of one material (each line ended by ``CRLF``), from its arrays ``d`` or
-    from their cells already formatted, ``texts``."""
-    texts = texts or {}
+def _csv_lines(label, d) -> list[str]:
+    """The lines of one material's rows (without their ends), from its arrays ``d``, in
+    the order of their cells (``mu_s`` the slower)."""
     n = d["r_c"].size
     cols = [np.full(n, _field(label), dtype=object)]
-    for k in CSV_KEYS:
-        if k in texts:
-            cols.append(texts[k].ravel())
-        else:
-            cols.append(_texts(d[k]) if k in d else np.full(n, "", dtype=object))
-    rows = [",".join(r) for r in zip(*(c.tolist() for c in cols), strict=True)]
+    cols += [_texts(d[k]) if k in d else np.full(n, "", dtype=object) for k in CSV_KEYS]
+    return [",".join(r) for r in zip(*(c.tolist() for c in cols), strict=True)]
+
+
+def _csv_rows(label, d) -> str:
+    """The rows of one material (each line ended by ``CRLF``), from its arrays ``d``."""
+    rows = _csv_lines(label, d)
     return "\r\n".join(rows) + "\r\n" if rows else ""
+
+
+def _csv_row_texts(label, d) -> list[str]:
+    """The rows of one material as one text per ``mu_s`` row (each line ended by
+    ``CRLF``), from its 2-D arrays ``d``."""
+    lines, width = _csv_lines(label, d), max(d["r_c"].shape[1], 1)
+    return ["\r\n".join(lines[j : j + width]) + "\r\n" for j in range(0, len(lines), width)]
 
 
 def write_map_csv(res: MapResult, path: Path) -> None:
