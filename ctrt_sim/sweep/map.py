@@ -27,7 +27,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -36,6 +35,7 @@ from ..model import capstan
 from ..model.batch import release_tension_batch, rim_radius_batch
 from ..model.catalog import get_material
 from ..model.equilibrium import release_state, rest_friction
+from .map_csv import MAP_COLUMNS, _csv_row_texts, map_csv_text, write_map_csv  # noqa: F401 (re-exported)
 from .map_spec import DEFAULT_MATERIALS, MapSpec, material_label  # noqa: F401 (re-exported)
 
 PAPER_RC_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
@@ -43,20 +43,6 @@ PAPER_MU_LATEX_AL = 1.1  # ... "latex on aluminum ... as high as 1.1" (paper ref
 
 PARALLEL_MIN_POINTS = 40_000  # below this a process pool costs more than it saves (~0.5 s)
 OUTCOMES = ("holds", "cannot_hold", "beyond_limit", "not_realizable", "failed")
-MAP_COLUMNS = [
-    "material",
-    "r_c",
-    "mu_s",
-    "outcome",
-    "mu_rest",
-    "T_release_T0",
-    "r_h",
-    "R_h",
-    "R_rim",
-    "T_release_N_per_m",
-    "edge_force_N",
-]
-CSV_KEYS = [{"T_release_T0": "T_release"}.get(c, c) for c in MAP_COLUMNS[1:]]  # data keys
 
 
 @dataclass
@@ -465,89 +451,3 @@ def _mark(spec, mat, T0):
             m["T_release"], T0, m["R_rim"], spec.units["coin_radius_mm"]
         )
     return m
-
-
-# ----------------------------------------------------------------------------- writing
-
-
-def _texts(a) -> np.ndarray:
-    """The cells of one column as text, whole: strings as they are, numbers as their
-    ``repr`` (which reads back to the same float), an empty cell where undefined.
-    Each distinct value is formatted once."""
-    a = np.asarray(a).ravel()
-    if a.dtype == object:
-        return a.astype(str).astype(object)
-    # by bit pattern, so that -0.0 keeps its sign
-    bits, inv = np.unique(a.astype(float).view(np.int64), return_inverse=True)
-    txt = np.array(
-        [repr(v) if math.isfinite(v) else "" for v in bits.view(float).tolist()] or [""],
-        dtype=object,
-    )
-    return txt[inv.ravel()]
-
-
-def _field(text: str) -> str:
-    """One field as the ``csv`` module writes it (quoted if it has to be)."""
-    import csv
-    import io
-
-    buf = io.StringIO()
-    csv.writer(buf).writerow([text, ""])
-    return buf.getvalue()[: -len(",\r\n")]
-
-
-def map_csv_text(res: MapResult) -> str:
-    """The text of ``map.csv`` (what :func:`write_map_csv` writes), built column by column.
-
-    Parameters
-    ----------
-    res : MapResult
-        The computed map.
-
-    Returns
-    -------
-    str
-        One header line and one row per (material, mu_s, r_c), rows in that order
-        (``mu_s`` the slower), lines ended by ``CRLF`` as the ``csv`` module ends them.
-    """
-    parts = [",".join(MAP_COLUMNS) + "\r\n"]
-    for label in res.labels:
-        rows = res.csv_rows.get(label)
-        parts.append(rows if rows is not None else _csv_rows(label, res.data[label]))
-    return "".join(parts)
-
-
-def _csv_lines(label, d) -> list[str]:
-    """The lines of one material's rows (without their ends), from its arrays ``d``, in
-    the order of their cells (``mu_s`` the slower)."""
-    n = d["r_c"].size
-    cols = [np.full(n, _field(label), dtype=object)]
-    cols += [_texts(d[k]) if k in d else np.full(n, "", dtype=object) for k in CSV_KEYS]
-    return [",".join(r) for r in zip(*(c.tolist() for c in cols), strict=True)]
-
-
-def _csv_rows(label, d) -> str:
-    """The rows of one material (each line ended by ``CRLF``), from its arrays ``d``."""
-    rows = _csv_lines(label, d)
-    return "\r\n".join(rows) + "\r\n" if rows else ""
-
-
-def _csv_row_texts(label, d) -> list[str]:
-    """The rows of one material as one text per ``mu_s`` row (each line ended by
-    ``CRLF``), from its 2-D arrays ``d``."""
-    lines, width = _csv_lines(label, d), max(d["r_c"].shape[1], 1)
-    return ["\r\n".join(lines[j : j + width]) + "\r\n" for j in range(0, len(lines), width)]
-
-
-def write_map_csv(res: MapResult, path: Path) -> None:
-    """One row per (material, r_c, mu_s); empty cells where a quantity is undefined.
-
-    Parameters
-    ----------
-    res : MapResult
-        The computed map.
-    path : str or Path
-        The CSV file.
-    """
-    with open(path, "w", newline="") as fh:
-        fh.write(map_csv_text(res))
