@@ -5,13 +5,15 @@ from __future__ import annotations
 CAPTION_PT = 8.0  # caption font size (points)
 
 
-def blank(size=(6.4, 4.8)):
-    """An empty constrained-layout Figure on the Agg canvas (no pyplot state).
+def blank(size=(6.4, 4.8), layout="constrained"):
+    """An empty Figure on the Agg canvas (no pyplot state), constrained-layout by default.
 
     Parameters
     ----------
     size : tuple of float
         Width and height in inches.
+    layout : str or None
+        The layout engine (``None``: the caller places the axes).
 
     Returns
     -------
@@ -20,7 +22,7 @@ def blank(size=(6.4, 4.8)):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=size, layout="constrained")
+    fig = Figure(figsize=size, layout=layout)
     FigureCanvasAgg(fig)
     return fig
 

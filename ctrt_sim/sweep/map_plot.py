@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model.catalog import get_material, label
-from ..output._mpl import blank, freeze_layout
+from ..output._mpl import blank, wrap
 from .map import PAPER_MU_LATEX_AL, PAPER_RC_RANGE, MapResult
 
 # what bounds the release tension, where a model bounds it (see the README)
@@ -160,7 +160,7 @@ def _axes_labels(ax, k, n, ncol, rc):
         sec.set_xlabel("stretch on top of the coin $1/r_c$", fontsize=9)
 
 
-def _panel(ax, res, k, levels, ncol):
+def _panel(ax, res, k, levels, ncol, title_y):
     spec = res.spec
     rc, mus = np.asarray(spec.r_c), np.asarray(spec.mu_s)
     model, params = spec.materials[k]
@@ -175,14 +175,14 @@ def _panel(ax, res, k, levels, ncol):
     if spec.mark is not None:
         ax.plot(*spec.mark, marker="*", ms=13, mfc=STAR, mec="white", mew=0.8, zorder=5)
         title += "\n" + _mark_text(res.marks.get(label), spec.T0_N_per_m)
-    ax.set_title(title, fontsize=9.5)
+    ax.set_title(title, fontsize=TITLE_PT, y=title_y)  # placed, not fitted at each draw
     ax.set_xlim(rc.min(), rc.max())
     ax.set_ylim(float(mus.min()), float(mus.max()))
     _axes_labels(ax, k, len(res.labels), ncol, rc)
     return cf
 
 
-def _legend(fig, res):
+def _legend_handles(res):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -215,12 +215,10 @@ def _legend(fig, res):
                 label=f"$r_c$ = {spec.mark[0]:g}, $\\mu_s$ = {spec.mark[1]:g}",
             )
         )
-    fig.legend(
-        handles=handles, loc="outside lower center", ncol=len(handles), fontsize=8.5, frameon=False
-    )
+    return handles
 
 
-def _suptitle(fig, spec):
+def _suptitle_text(spec) -> str:
     sub = f"Held edge at material radius $r_m$ = {spec.r_m:g} coin radii"
     if spec.units:
         u = spec.units
@@ -228,16 +226,72 @@ def _suptitle(fig, spec):
             f";  $G$ = {u['shear_modulus_MPa']:g} MPa, $h_0$ = {u['thickness_mm']:g} mm, "
             f"coin radius {u['coin_radius_mm']:g} mm; the pull on the held edge (N) is in map.csv"
         )
-    fig.suptitle(
+    return (
         "Will the trick work?   Colour: the pocket holds the coin, and pushing until the edge"
         " tension reaches the colour releases it.\nGrey: the friction is too low, the rubber"
-        " slips over the coin's edge at once and no pocket forms.\n" + sub + ".",
-        fontsize=10,
+        " slips over the coin's edge at once and no pocket forms.\n" + sub + "."
     )
 
 
+# map.png's layout, fixed, in inches: every text that sets a margin has a known font size
+# and number of lines, so no layout pass measures the drawn figure (it cost more than
+# drawing it). Font sizes in points; one line of text takes 1.2 times its size.
+SUP_PT, TITLE_PT, LEGEND_PT = 10.0, 9.5, 8.5
+EDGE = 0.08  # the figure's top and bottom margins
+LEFT = 0.62  # the y tick labels and the y label
+GAP_X = 0.36  # between columns (the y axis is shared: tick marks only)
+X_DECOR = 0.5  # under a panel with x tick labels: them and the x label
+TITLE_UP = (0.2, 0.36)  # a title above its panel: over the stretch scale's tick labels,
+# and in the top row its label; the title's own pad, 6 pt, and lines come on top
+ROW_GAP = 0.15  # between a row and the titles of the next
+BAR_GAP = (0.75, 0.2)  # panels to colour bar: with its scale in N/m on the left, without
+BAR_RIGHT = 0.72  # right of the colour bar: its tick labels and label
+BAR_SHRINK, BAR_ASPECT = 0.85, 30.0  # the bar's height (of the panels') and its length/width
+
+
+def _lines(n, pt):
+    return n * 1.2 * pt / 72
+
+
+def _layout(size, n, ncol, title_lines, sup_lines, legend_rows, bar_gap):
+    """Where everything goes: ``(panels, title_y, bar, legend_y, sup_y)``: the panels'
+    and the colour bar's rectangles ``[x0, y0, width, height]``, the bottom of the
+    legend and the top of the figure title in figure fractions, and the height of each
+    panel's title in its axes' fraction, for a figure of ``size`` (inches) with ``n``
+    panels in ``ncol`` columns."""
+    W, H = size
+    nrow = math.ceil(n / ncol)
+    labelled = [
+        any(k + ncol >= n for k in range(r * ncol, min(n, r * ncol + ncol))) for r in range(nrow)
+    ]
+    above = [
+        TITLE_UP[r == 0] + 6 / 72 + _lines(title_lines, TITLE_PT) + (0.0 if r == 0 else ROW_GAP)
+        for r in range(nrow)
+    ]
+    top = EDGE + _lines(sup_lines, SUP_PT) + 0.14
+    legend = EDGE + _lines(legend_rows, LEGEND_PT) + 0.15
+    h = (H - top - legend - sum(above) - X_DECOR * sum(labelled)) / nrow
+    rows, y = [], H - top
+    for r in range(nrow):
+        y -= above[r] + h
+        rows.append(y)
+        y -= X_DECOR * labelled[r]
+    block = (rows[0] + h) - rows[-1]
+    bar_h = BAR_SHRINK * block
+    bar_w = bar_h / BAR_ASPECT
+    w = (W - LEFT - GAP_X * (ncol - 1) - bar_gap - bar_w - BAR_RIGHT) / ncol
+    panels = [
+        [(LEFT + (k % ncol) * (w + GAP_X)) / W, rows[k // ncol] / H, w / W, h / H] for k in range(n)
+    ]
+    title_y = [1.0 + TITLE_UP[k < ncol] / h for k in range(n)]
+    x_bar = LEFT + ncol * w + GAP_X * (ncol - 1) + bar_gap
+    bar = [x_bar / W, (rows[-1] + 0.5 * (block - bar_h)) / H, bar_w / W, bar_h / H]
+    return panels, title_y, bar, EDGE / H, 1.0 - EDGE / H
+
+
 def map_figure(res: MapResult, dpi: float = DPI):
-    """The figure of :func:`plot_map`, laid out for ``dpi`` (and not drawn yet).
+    """The figure of :func:`plot_map`, laid out (a fixed layout, see :func:`_layout`) and
+    measured at ``dpi``, not drawn yet.
 
     Parameters
     ----------
@@ -253,23 +307,50 @@ def map_figure(res: MapResult, dpi: float = DPI):
     n = len(res.labels)
     ncol = 1 if n == 1 else 2
     nrow = math.ceil(n / ncol)
-    fig = blank((6.0 * ncol + 1.6, 4.6 * nrow + 1.6))
+    fig = blank((6.0 * ncol + 1.6, 4.6 * nrow + 1.6), layout=None)
+    T0 = res.spec.T0_N_per_m
+    fig.set_dpi(dpi)
+    r = fig.canvas.get_renderer()  # at dpi, to measure with (the draw reuses what it measures)
+    sup = fig.suptitle(_suptitle_text(res.spec), fontsize=SUP_PT, va="top")
+    if sup.get_window_extent(r).width > 0.97 * fig.bbox.width:  # a narrow figure
+        sup.set_text(wrap(fig, sup.get_text(), SUP_PT))
+    handles = _legend_handles(res)
+    per_row = len(handles) if ncol == 2 else 2
+    panels, title_y, bar, legend_y, sup_y = _layout(
+        fig.get_size_inches(),
+        n,
+        ncol,
+        1 + (res.spec.mark is not None),
+        sup.get_text().count("\n") + 1,
+        math.ceil(len(handles) / per_row),
+        BAR_GAP[T0 is None],
+    )
     axs = fig.subplots(nrow, ncol, squeeze=False, sharex=True, sharey=True)
     levels = _levels(res)
-    cfs = [_panel(axs[k // ncol][k % ncol], res, k, levels, ncol) for k in range(n)]
+    cfs = []
+    for k in range(n):
+        ax = axs[k // ncol][k % ncol]
+        ax.set_position(panels[k])
+        cfs.append(_panel(ax, res, k, levels, ncol, title_y[k]))
     for k in range(n, nrow * ncol):
         axs[k // ncol][k % ncol].set_visible(False)
     cf = next((c for c in cfs if c is not None), None)
-    T0 = res.spec.T0_N_per_m
     if cf is not None:
-        cb = fig.colorbar(cf, ax=axs, shrink=0.85, pad=0.01, aspect=30)
+        cb = fig.colorbar(cf, cax=fig.add_axes(bar))
         cb.set_label("edge tension that releases the coin, $T_{ext}/T_0$   ($T_0 = 4 G h_0$)")
         if T0 is not None:
             sec = cb.ax.secondary_yaxis("left", functions=(lambda t: t * T0, lambda s: s / T0))
             sec.set_ylabel(f"in N/m  ($T_0$ = {T0:.4g} N/m)", labelpad=2)
-    _legend(fig, res)
-    _suptitle(fig, res.spec)
-    _drop_cut_labels(fig, freeze_layout(fig, dpi))
+    fig.legend(
+        handles=handles,
+        loc="lower center",
+        bbox_to_anchor=(0.5, legend_y),
+        ncol=per_row,
+        fontsize=LEGEND_PT,
+        frameon=False,
+    )
+    sup.set_y(sup_y)
+    _drop_cut_labels(fig, r)
     return fig
 
 
