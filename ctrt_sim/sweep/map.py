@@ -176,8 +176,9 @@ def local_chunks(spec: MapSpec, workers: int) -> list[tuple[int, list[int]]]:
     material's columns in the same number of contiguous blocks, of at least
     :data:`LOCAL_CHUNK_POINTS` points (a map of up to twice that many points a material:
     one block), at most :data:`LOCAL_TASKS_PER_WORKER` tasks per worker. Ordered block by
-    block across the materials, small ``r_c`` (the costlier columns) first, so that the
-    pool takes the large tasks first and ends on small ones.
+    block across the materials, small ``r_c`` (the costlier columns) first and the
+    closed-form materials last in each round, so that the pool takes the large tasks
+    first and ends on small ones.
 
     Parameters
     ----------
@@ -194,18 +195,23 @@ def local_chunks(spec: MapSpec, workers: int) -> list[tuple[int, list[int]]]:
     most = math.ceil(LOCAL_TASKS_PER_WORKER * max(workers, 1) / max(n_mat, 1))
     k = max(1, min(n, n * n_mu // LOCAL_CHUNK_POINTS, most))
     cuts = [j * n // k for j in range(k + 1)]
-    return [(i, list(range(cuts[j], cuts[j + 1]))) for j in range(k) for i in range(n_mat)]
+    # a closed-form material (Hookean) solves some 30 times faster: its tasks fill in last
+    cheap = [
+        get_material(model, **params).solver == "closed-form" for model, params in spec.materials
+    ]
+    order = sorted(range(n_mat), key=lambda i: cheap[i])
+    return [(i, list(range(cuts[j], cuts[j + 1]))) for j in range(k) for i in order]
 
 
-def _solve_parallel(spec: MapSpec, workers: int, meanwhile=None) -> dict:
+def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> dict:
     """``{(model, params) index: (data, seconds, csv rows)}``: the tasks of
     :func:`local_chunks` solved on a pool of ``workers`` processes, which also format
-    the cells; ``meanwhile()`` is called here once they are handed out, then a
-    material's rows are joined as soon as its last task is in. Elements are solved
-    independently, so the result equals the serial one exactly.
+    the cells; a material's rows are joined here as soon as its last task is in.
+    Elements are solved independently, so the result equals the serial one exactly.
 
-    The pool's processes are forks of a server that has imported the solvers once
-    (``forkserver``, where there is one); Ctrl-C (or SIGTERM) stops them at once."""
+    The pool's processes are forks of a server that imports the solvers once
+    (``forkserver``, where there is one): ``before()`` is called while it does, then
+    ``during()`` once the tasks are handed out. Ctrl-C (or SIGTERM) stops the pool."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
@@ -214,7 +220,12 @@ def _solve_parallel(spec: MapSpec, workers: int, meanwhile=None) -> dict:
     chunks = local_chunks(spec, workers)
     ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
     if ctx.get_start_method() == "forkserver":
+        from multiprocessing import forkserver
+
         ctx.set_forkserver_preload(["__main__", __name__])  # (if it is not running yet)
+        forkserver.ensure_running()  # it imports them while this process goes on
+    if before is not None:
+        before()
     want: dict[int, list] = {i: [] for i in range(len(spec.materials))}
     futs: dict[int, list] = {i: [] for i in want}
     pool = ProcessPoolExecutor(min(workers, len(chunks)), mp_context=ctx, initializer=_worker_init)
@@ -223,8 +234,8 @@ def _solve_parallel(spec: MapSpec, workers: int, meanwhile=None) -> dict:
         for i, cols in chunks:  # in this order the pool takes them
             want[i].append(cols)
             futs[i].append(pool.submit(_columns, *spec.materials[i], cols, spec))
-        if meanwhile is not None:
-            meanwhile()
+        if during is not None:
+            during()
         out = {i: _join(spec, i, [f.result() for f in futs[i]], want[i]) for i in want}
         done = True
     except BaseException:
@@ -416,14 +427,15 @@ def compute_map(
     res = MapResult(spec, [])
     n_points = len(spec.r_c) * len(spec.mu_s) * len(spec.materials)
     parallel = workers is not None and workers > 1 and n_points >= PARALLEL_MIN_POINTS
+    solved = {}
     if client is not None:
         from .executors import cluster_threads
 
         res.workers, res.executor = cluster_threads(client), "dask"
         solved = _solve_dask(spec, client, solve or _columns)
-    else:
-        solved = _solve_parallel(spec, workers, meanwhile) if parallel else {}
-        res.workers = workers if parallel else 1
+    elif parallel:  # the values at the mark are solved here while the pool's processes start
+        res.workers = workers
+        solved = _solve_parallel(spec, workers, lambda: res.marks.update(_marks(spec)), meanwhile)
     for i, (model, params) in enumerate(spec.materials):
         mat = get_material(model, **params)
         label = repr(mat)
@@ -436,10 +448,19 @@ def compute_map(
             res.seconds[label] = time.perf_counter() - t
         res.labels.append(label)
         res.data[label] = d
-        if spec.mark is not None:
-            res.marks[label] = _mark(spec, mat, spec.T0_N_per_m)
+    if not res.marks:
+        res.marks = _marks(spec)
     res.wall_s = time.perf_counter() - t0
     return res
+
+
+def _marks(spec) -> dict:
+    """The values at ``spec.mark`` per material label (none without a mark)."""
+    if spec.mark is None:
+        return {}
+    T0 = spec.T0_N_per_m
+    mats = [get_material(model, **params) for model, params in spec.materials]
+    return {repr(mat): _mark(spec, mat, T0) for mat in mats}
 
 
 def _mark(spec, mat, T0):
