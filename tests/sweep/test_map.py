@@ -145,12 +145,16 @@ def test_the_map_on_two_workers_equals_the_serial_map(monkeypatch):
     spec = MapSpec(
         tuple(np.linspace(0.15, 0.6, 9)),
         tuple(np.linspace(0.3, 1.2, 5)),
-        materials=(("neo-hookean", {}), ("gent", {"J_m": 30.0})),
+        materials=(("hookean", {}), ("neo-hookean", {}), ("gent", {"J_m": 30.0})),
+        mark=(0.4, 0.6),
     )
     serial = compute_map(spec)
     monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)  # small map, pool anyway
-    par = compute_map(spec, workers=2)
-    assert par.workers == 2 and serial.workers == 1 and par.wall_s > 0
+    monkeypatch.setattr(mapmod, "LOCAL_CHUNK_POINTS", 12)  # and several blocks a material
+    calls = []
+    par = compute_map(spec, workers=2, meanwhile=lambda: calls.append(1))
+    assert par.workers == 2 and serial.workers == 1 and par.wall_s > 0 and calls == [1]
+    assert par.labels == serial.labels and par.marks == serial.marks
     for label in serial.labels:
         for k, v in serial.data[label].items():
             w = par.data[label][k]
@@ -158,3 +162,20 @@ def test_the_map_on_two_workers_equals_the_serial_map(monkeypatch):
                 assert (v == w).all(), k
             else:
                 assert np.array_equal(v, w, equal_nan=True), k  # the same numbers exactly
+
+
+@pytest.mark.parametrize(
+    "n, n_mu, workers", [(100, 100, 2), (300, 300, 2), (23, 5, 7), (1000, 1000, 2)]
+)
+def test_a_local_pool_s_tasks_cover_every_column_once(n, n_mu, workers):
+    from ctrt_sim.sweep.map import LOCAL_CHUNK_POINTS, MapSpec, local_chunks
+
+    materials = (("neo-hookean", {}), ("hookean", {}), ("gent", {"J_m": 30.0}))
+    spec = MapSpec(tuple(np.linspace(0.1, 0.7, n)), tuple(np.linspace(0.2, 1.4, n_mu)), materials)
+    chunks = local_chunks(spec, workers)
+    for i in range(len(materials)):
+        cols = [c for m, block in chunks if m == i for c in block]
+        assert cols == list(range(n))  # contiguous blocks in order, none twice
+    blocks = len(chunks) // len(materials)
+    assert blocks == 1 or n * n_mu / blocks >= LOCAL_CHUNK_POINTS  # a small map: whole materials
+    assert [m for m, _ in chunks[: len(materials)]] == [0, 2, 1]  # the closed-form one last
