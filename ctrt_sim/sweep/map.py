@@ -206,12 +206,13 @@ def local_chunks(spec: MapSpec, workers: int) -> list[tuple[int, list[int]]]:
 def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> dict:
     """``{(model, params) index: (data, seconds, csv rows)}``: the tasks of
     :func:`local_chunks` solved on a pool of ``workers`` processes, which also format
-    the cells; a material's rows are joined here as soon as its last task is in.
-    Elements are solved independently, so the result equals the serial one exactly.
+    the cells. Elements are solved independently, so the result equals the serial one
+    exactly.
 
     The pool's processes are forks of a server that imports the solvers once
     (``forkserver``, where there is one): ``before()`` is called while it does, then
-    ``during()`` once the tasks are handed out. Ctrl-C (or SIGTERM) stops the pool."""
+    ``during()`` once the tasks are handed out, then each material's rows are joined as
+    its last task comes in. Ctrl-C (or SIGTERM) stops the pool."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
@@ -236,7 +237,11 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
             futs[i].append(pool.submit(_columns, *spec.materials[i], cols, spec))
         if during is not None:
             during()
-        out = {i: _join(spec, i, [f.result() for f in futs[i]], want[i]) for i in want}
+        last = {i: k for k, (i, _) in enumerate(chunks)}  # each material's last task
+        out = {
+            i: _join(spec, i, [f.result() for f in futs[i]], want[i])
+            for i in sorted(last, key=last.get)
+        }
         done = True
     except BaseException:
         _terminate(pool)  # an interrupt or a failed task: stop the other tasks now
@@ -406,7 +411,7 @@ def compute_map(
         The task run for a chunk on the cluster, ``solve(model, params, cols, spec)``
         (default: the map's own; another one is for tests).
     meanwhile : callable, optional
-        Called once, with no arguments, while a local pool solves (work of this process
+        Called once, with no arguments, while a local pool starts (work of this process
         that does not need the map, such as importing what plots it); not called
         otherwise.
 
@@ -433,9 +438,9 @@ def compute_map(
 
         res.workers, res.executor = cluster_threads(client), "dask"
         solved = _solve_dask(spec, client, solve or _columns)
-    elif parallel:  # the values at the mark are solved here while the pool's processes start
+    elif parallel:  # meanwhile() while the pool starts; the marks solved here while it solves
         res.workers = workers
-        solved = _solve_parallel(spec, workers, lambda: res.marks.update(_marks(spec)), meanwhile)
+        solved = _solve_parallel(spec, workers, meanwhile, lambda: res.marks.update(_marks(spec)))
     for i, (model, params) in enumerate(spec.materials):
         mat = get_material(model, **params)
         label = repr(mat)

@@ -63,11 +63,15 @@ def map_csv_text(res) -> str:
         One header line and one row per (material, mu_s, r_c), rows in that order
         (``mu_s`` the slower), lines ended by ``CRLF`` as the ``csv`` module ends them.
     """
-    parts = [",".join(MAP_COLUMNS) + "\r\n"]
+    return "".join(_csv_parts(res))
+
+
+def _csv_parts(res):
+    """The header line, then each material's rows (formatted here unless a pool did)."""
+    yield ",".join(MAP_COLUMNS) + "\r\n"
     for label in res.labels:
         rows = res.csv_rows.get(label)
-        parts.append(rows if rows is not None else _csv_rows(label, res.data[label]))
-    return "".join(parts)
+        yield rows if rows is not None else _csv_rows(label, res.data[label])
 
 
 def _csv_lines(label, d) -> list[str]:
@@ -94,6 +98,7 @@ def _csv_row_texts(label, d) -> list[str]:
 
 def write_map_csv(res, path) -> None:
     """One row per (material, r_c, mu_s); empty cells where a quantity is undefined.
+    The text of :func:`map_csv_text`, written a material at a time.
 
     Parameters
     ----------
@@ -103,4 +108,4 @@ def write_map_csv(res, path) -> None:
         The CSV file.
     """
     with open(path, "w", newline="") as fh:
-        fh.write(map_csv_text(res))
+        fh.writelines(_csv_parts(res))
