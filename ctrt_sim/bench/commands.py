@@ -91,9 +91,9 @@ def goal_commands(repeats: int, quick: bool) -> list[dict]:
                 f.append(_timed(figs))
         rows = [
             _row("7-8 baseline", "one-figure matplotlib process (the baseline)", b, "s"),
-            _row("7 sweep", "ctrt-sim sweep will_it_work_sweep, process", s, "s"),
+            _row("7 sweep", "ctrt-sim sweep will_it_work_sweep (every core), process", s, "s"),
             _row("7 sweep", "sweep / baseline", _ratios(s, b), "x", SWEEP_TARGET),
-            _row("8 figures", "ctrt-sim figures, process", f, "s"),
+            _row("8 figures", "ctrt-sim figures (every core), process", f, "s"),
             _row("8 figures", "figures / baseline", _ratios(f, b[: len(f)]), "x", FIGURES_TARGET),
         ]
         rows += _scaling(tmp, heavy, 150 if quick else 300)
