@@ -7,6 +7,7 @@ import pytest
 
 from ctrt_sim import figures as F
 from ctrt_sim.figures import curves as C
+from ctrt_sim.figures import refine as RF
 
 
 def test_a_pool_writes_the_same_bytes_as_one_process(tmp_path):
@@ -69,7 +70,7 @@ def test_look_ahead_gives_the_same_curves_in_fewer_calls():
     x = np.linspace(0.0, 1.0, 9)
     ys = [np.where(x < 0.9, np.abs(x - 0.3) + np.sqrt(np.abs(0.9 - x)), np.nan), np.sin(9 * x)]
     got = {
-        a: C.refine_many([(x, ys), (x, ys)], f_for(a), scales=[1.0, 1.0], tol=1e-4, ahead=a)
+        a: RF.refine_many([(x, ys), (x, ys)], f_for(a), scales=[1.0, 1.0], tol=1e-4, ahead=a)
         for a in (1, 2)
     }
     for (x1, y1), (x2, y2) in zip(got[1], got[2], strict=True):
