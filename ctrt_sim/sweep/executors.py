@@ -27,6 +27,28 @@ def _worker_init():
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
 
 
+def _array_worker_init():
+    """:func:`_worker_init` for a worker that allocates and frees numpy arrays by the
+    thousand (the map's): glibc's malloc is told to keep the heap it grows. By default
+    every array over 128 KiB is mapped afresh and the heap's top handed back, and each of
+    those pages is then faulted in again: a fresh worker of a 300 x 300 map spent 1.3 to
+    1.6 s of system time on it, against 0.3 s with these settings. Elsewhere (another
+    C library) nothing changes."""
+    import sys
+
+    _worker_init()
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    mallopt(-3, 32 << 20)  # M_MMAP_THRESHOLD: arrays up to 32 MiB from the heap
+    mallopt(-1, 256 << 20)  # M_TRIM_THRESHOLD: keep up to 256 MiB of free heap
+
+
 def _crashed(msg):
     row = dict.fromkeys(RESULT_COLUMNS)
     row.update(status="crashed", error=msg)

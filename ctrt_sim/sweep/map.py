@@ -216,7 +216,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    from .executors import _terminate, _worker_init
+    from .executors import _array_worker_init, _terminate
 
     chunks = local_chunks(spec, workers)
     ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
@@ -229,7 +229,9 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
         before()
     want: dict[int, list] = {i: [] for i in range(len(spec.materials))}
     futs: dict[int, list] = {i: [] for i in want}
-    pool = ProcessPoolExecutor(min(workers, len(chunks)), mp_context=ctx, initializer=_worker_init)
+    pool = ProcessPoolExecutor(
+        min(workers, len(chunks)), mp_context=ctx, initializer=_array_worker_init
+    )
     done = False
     try:
         for i, cols in chunks:  # in this order the pool takes them
