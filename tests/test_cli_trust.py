@@ -37,6 +37,20 @@ def ctrt(*args, cwd, **kw):
     )
 
 
+def start(*args, cwd, text=True):
+    """``python -m ctrt_sim *args`` (or ``python -c CODE ...`` when ``args`` starts with
+    ``-c``) started in ``cwd`` with pipes for its output; not waited for."""
+    cmd = [sys.executable, *(args if args[0] == "-c" else ("-m", "ctrt_sim", *args))]
+    return subprocess.Popen(
+        [str(a) for a in cmd],
+        cwd=cwd,
+        env=ENV,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=text,
+    )
+
+
 def small_gif_scene(tmp_path):
     """A quick scene that asks for an animation (a few frames)."""
     d = base_scene(
@@ -116,14 +130,7 @@ def test_an_earlier_summary_cannot_make_ctrt_sim_remove_files_outside_the_folder
 def _interrupt_while(tmp_path, out, pattern, sig, *extra):
     """Run classic_quarter with its GIF into ``out``; send ``sig`` once a file matching
     ``pattern`` appears in ``out`` (a temporary: that file is being written)."""
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "ctrt_sim", "run", "classic_quarter", "--out", str(out), *extra],
-        cwd=tmp_path,
-        env=ENV,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start("run", "classic_quarter", "--out", out, *extra, cwd=tmp_path)
     t0 = time.monotonic()
     while not list(out.glob(pattern)) and proc.poll() is None and time.monotonic() - t0 < 60:
         time.sleep(0.002)
@@ -158,14 +165,7 @@ def test_an_interrupt_during_the_simulation_writes_nothing(tmp_path):
     push = {"dt": 1e-5, "steps": [{"ramp_to": 0.3, "duration": 2.0}]}  # 200,000 output steps
     big.write_text(toml(base_scene(push=push)))
     out = tmp_path / "X"
-    proc = subprocess.Popen(
-        [sys.executable, "-c", HOOKED, "run", str(big), "--out", str(out)],
-        cwd=tmp_path,
-        env=ENV,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start("-c", HOOKED, "run", big, "--out", out, cwd=tmp_path)
     assert proc.stderr.readline() == "simulating\n"
     time.sleep(0.3)
     proc.send_signal(signal.SIGTERM)
@@ -188,13 +188,7 @@ def test_sigterm_handler_is_restored_after_the_command(tmp_path):
 
 def test_a_closed_stdout_is_not_an_error(tmp_path):
     out = tmp_path / "D"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "ctrt_sim", "run", "below_release", "--plot", "--out", str(out)],
-        cwd=tmp_path,
-        env=ENV,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
+    proc = start("run", "below_release", "--plot", "--out", out, cwd=tmp_path, text=False)
     proc.stdout.close()  # the reader has gone (`| head -0`)
     se = proc.stderr.read().decode()
     assert proc.wait(timeout=120) == 0, se
@@ -381,14 +375,7 @@ def test_bar_on_a_real_terminal(tmp_path):
 @pytest.mark.slow
 def test_an_interrupt_of_the_figure_pool_keeps_whole_files_and_stops_the_workers(tmp_path):
     out = tmp_path / "F"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "ctrt_sim", "figures", "--workers", "2", "--out", str(out)],
-        cwd=tmp_path,
-        env=ENV,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start("figures", "--workers", "2", "--out", out, cwd=tmp_path)
     assert proc.stdout.readline().strip().endswith(".png")  # the first figure is written
     proc.send_signal(signal.SIGINT)
     so, se = proc.communicate(timeout=60)

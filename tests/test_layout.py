@@ -20,6 +20,7 @@ RANK = {
     "_checks": 0,
     "_version": 0,
     "_progress": 0,
+    "_pool": 0,
     "_resources": 0,
     "_report": 6,
     "model": 1,

@@ -168,12 +168,6 @@ def _render_list(names):
     return list(render_group(names))
 
 
-def _ignore_sigint():
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
-
-
 def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> list[Path]:
     """Write the figures ``names`` (default: all of :data:`FIGURES`) as ``out/NAME.png``;
     returns the paths written, in the order of ``names``. Data shared by several figures
@@ -223,12 +217,12 @@ def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> 
         for item in render_group(names):
             keep(*item)
         return written
-    import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
+    from .._pool import context, terminate, worker_init
+
     pool = ProcessPoolExecutor(
-        min(workers, len(groups)), mp_context=ctx, initializer=_ignore_sigint
+        min(workers, len(groups)), mp_context=context(), initializer=worker_init
     )
     try:
         futs = {tuple(g): pool.submit(_render_list, g) for g in groups}
@@ -239,8 +233,7 @@ def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> 
                 made.update((n, (png, err)) for n, png, err in futs[group].result())
             keep(name, *made.pop(name))
     except BaseException:
-        for proc in list((getattr(pool, "_processes", None) or {}).values()):
-            proc.terminate()  # now, not after their figures are made
+        terminate(pool)  # now, not after their figures are made
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)

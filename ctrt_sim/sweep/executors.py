@@ -14,39 +14,12 @@ from __future__ import annotations
 
 from collections import deque
 
+from .._pool import context, terminate, worker_init
 from .._version import __version__
 from ..errors import CtrtError
 from .spec import RESULT_COLUMNS
 
 DASK_RETRIES = 2  # a task that raises is run again this many times before it fails
-
-
-def _worker_init():
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
-
-
-def _array_worker_init():
-    """:func:`_worker_init` for a worker that allocates and frees numpy arrays by the
-    thousand (the map's): glibc's malloc is told to keep the heap it grows. By default
-    every array over 128 KiB is mapped afresh and the heap's top handed back, and each of
-    those pages is then faulted in again: a fresh worker of a 300 x 300 map spent 1.3 to
-    1.6 s of system time on it, against 0.3 s with these settings. Elsewhere (another
-    C library) nothing changes."""
-    import sys
-
-    _worker_init()
-    if not sys.platform.startswith("linux"):
-        return
-    import ctypes
-
-    try:
-        mallopt = ctypes.CDLL(None).mallopt
-    except (OSError, AttributeError):
-        return
-    mallopt(-3, 32 << 20)  # M_MMAP_THRESHOLD: arrays up to 32 MiB from the heap
-    mallopt(-1, 256 << 20)  # M_TRIM_THRESHOLD: keep up to 256 MiB of free heap
 
 
 def _crashed(msg):
@@ -73,17 +46,15 @@ def run_local(tasks, workers, run, record):
     record : callable
         ``record(key, row)`` for each finished point.
     """
-    import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
-    methods = mp.get_all_start_methods()
-    ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+    ctx = context()
     pending = deque(tasks)
     suspects: set = set()
 
     def new_pool():
-        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=_worker_init)
+        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=worker_init)
 
     pool = new_pool()
     running: dict = {}
@@ -124,16 +95,10 @@ def run_local(tasks, workers, run, record):
                     suspects.update(t[0] for t in broken)
                     pending.extendleft(reversed(broken))
     except KeyboardInterrupt:  # the points in flight are abandoned (a re-run computes them)
-        _terminate(pool)
+        terminate(pool)
         raise
     finally:
         pool.shutdown(wait=not running, cancel_futures=True)
-
-
-def _terminate(pool) -> None:
-    """Stop the pool's worker processes now, not after their points finish."""
-    for proc in list((getattr(pool, "_processes", None) or {}).values()):
-        proc.terminate()
 
 
 def dask_client(address: str | None):

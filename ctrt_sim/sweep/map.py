@@ -213,13 +213,12 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     (``forkserver``, where there is one): ``before()`` is called while it does, then
     ``during()`` once the tasks are handed out, then each material's rows are joined as
     its last task comes in. Ctrl-C (or SIGTERM) stops the pool."""
-    import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    from .executors import _array_worker_init, _terminate
+    from .._pool import array_worker_init, context, terminate
 
     chunks = local_chunks(spec, workers)
-    ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
+    ctx = context()
     if ctx.get_start_method() == "forkserver":
         from multiprocessing import forkserver
 
@@ -230,7 +229,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     want: dict[int, list] = {i: [] for i in range(len(spec.materials))}
     futs: dict[int, list] = {i: [] for i in want}
     pool = ProcessPoolExecutor(
-        min(workers, len(chunks)), mp_context=ctx, initializer=_array_worker_init
+        min(workers, len(chunks)), mp_context=ctx, initializer=array_worker_init
     )
     done = False
     try:
@@ -246,7 +245,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
         }
         done = True
     except BaseException:
-        _terminate(pool)  # an interrupt or a failed task: stop the other tasks now
+        terminate(pool)  # an interrupt or a failed task: stop the other tasks now
         raise
     finally:
         pool.shutdown(wait=done, cancel_futures=True)

@@ -1,0 +1,48 @@
+"""The local process pools of the map, the sweep and the figures: one start method,
+one worker initializer, one way to stop the workers at once."""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+
+
+def context():
+    """The multiprocessing context of every local pool: ``forkserver`` where there is
+    one (workers forked from a server that imported the package once; plain ``fork``
+    is unsafe beside numpy's threads), else ``spawn``."""
+    return mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
+
+
+def worker_init() -> None:
+    """A worker's initializer: Ctrl-C is the parent's to handle, not the worker's."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def array_worker_init() -> None:
+    """:func:`worker_init` for a worker that allocates and frees numpy arrays by the
+    thousand (the map's): glibc's malloc is told to keep the heap it grows. By default
+    every array over 128 KiB is mapped afresh and the heap's top handed back, and each of
+    those pages is then faulted in again: a fresh worker of a 300 x 300 map spent 1.3 to
+    1.6 s of system time on it, against 0.3 s with these settings. Elsewhere (another
+    C library) nothing changes."""
+    import sys
+
+    worker_init()
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    mallopt(-3, 32 << 20)  # M_MMAP_THRESHOLD: arrays up to 32 MiB from the heap
+    mallopt(-1, 256 << 20)  # M_TRIM_THRESHOLD: keep up to 256 MiB of free heap
+
+
+def terminate(pool) -> None:
+    """Stop a ``ProcessPoolExecutor``'s worker processes now, not after their tasks."""
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        proc.terminate()
