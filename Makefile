@@ -31,8 +31,9 @@ lint: $(VENV)/.installed-test
 	$(BIN)/ruff check ctrt_sim tests
 	$(BIN)/ruff format --check ctrt_sim tests
 
+# on every core (pytest-xdist), a test module to a worker: its fixtures are made once
 test: $(VENV)/.installed-test lint
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist loadscope
 
 # The documentation site into docs/_build/html: offline, warnings as errors, nitpicky
 # references; the gallery runs every shipped scene, sweep and design (a few minutes).

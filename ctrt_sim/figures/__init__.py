@@ -156,7 +156,8 @@ def render_group(names):
                 fig = build_fn(cache[data_fn])
                 freeze_layout(fig, DPI)
                 buf = io.BytesIO()
-                fig.savefig(buf, format="png", dpi=DPI)
+                # zlib's fastest level: about 40 % less encoding time, a few % more bytes
+                fig.savefig(buf, format="png", dpi=DPI, pil_kwargs={"compress_level": 1})
             except CtrtError as err:
                 yield name, None, err
                 continue

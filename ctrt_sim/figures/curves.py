@@ -22,6 +22,11 @@ from ..model.catalog import get_material
 from ..model.equilibrium import T_max, equilibrium
 from .refine import known_values, prefetch, refine, refine_many  # noqa: F401 (refine: re-exported)
 
+# the solver tolerance of the release loci: against 1e-8 they move by at most 1e-4 of
+# their range (a tenth of a pixel, the most near their ends), in about a quarter less
+# time. (The R_h curves stay at 1e-8: their ends at R_h = 1 need it.)
+RTOL = 1e-6
+
 
 def _tmax_or_nan(r_c, material, r_m):
     try:
@@ -200,7 +205,7 @@ def _loci_at(material, mus, r_m):
         mu = np.concatenate([np.full(v.size, m) for v, m in zip(xs, mus, strict=True)])
         if not x.size:
             return [([v, v], v.astype(bool)) for v in xs]
-        d = release_tension_batch(x, mu, material=material, r_m=r_m)
+        d = release_tension_batch(x, mu, material=material, r_m=r_m, rtol=RTOL)
         ok = d["holds"] & np.isfinite(d["R_h"]) & np.isfinite(d["T_release"])
         at = np.cumsum([0] + [v.size for v in xs])
         return [([d["T_release"][a:b], d["R_h"][a:b]], ok[a:b]) for a, b in itertools.pairwise(at)]
@@ -262,7 +267,11 @@ def release_loci(material, mus, *, r_m=R_M_DEFAULT, n=120, lo=0.01, hi=0.99, tol
         # beyond a stretch limit the batch cannot integrate
         r_c = r_c[get_material(material).top_within_limit(r_c)]
         d = release_tension_batch(
-            np.tile(r_c, len(todo)), np.repeat(todo, r_c.size), material=material, r_m=r_m
+            np.tile(r_c, len(todo)),
+            np.repeat(todo, r_c.size),
+            material=material,
+            r_m=r_m,
+            rtol=RTOL,
         )
         d = {k: v.reshape(len(todo), r_c.size) for k, v in d.items()}
         ok = d["holds"] & np.isfinite(d["R_h"]) & np.isfinite(d["T_release"])

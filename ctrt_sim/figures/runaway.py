@@ -34,7 +34,7 @@ XTOL = 1e-6  # resolution of a root in r_c (coin radii)
 NEAR = 1e-3  # "near T_max": T_ext = (1 - NEAR) T_max
 PROBE_RTOL = 1e-5  # tolerance of the states that only probe the validity flag
 PROBES = 8  # points closing in on the fold's end, where a falling interval meets it
-BISECT = 40  # bisection steps of a validity boundary (resolution: bracket / 2^40)
+BISECT = 24  # bisection steps of a validity boundary (resolution: bracket / 2^24, 6e-8)
 RED, BLUE, LINE = "#fc9272", "#9ecae1", "#08306b"
 TMAX_LABEL = r"$T_{max}(r_c)$: no fold above it (grey)"
 UNREAL_LABEL = "Hookean fold not realizable ($R' \\geq 0$)"
