@@ -101,8 +101,18 @@ FIGURES = {
 
 # data functions that share solved curves (see shared_curves): made in one process
 TOGETHER = ((fig06_data, fig17_data, materials_rh_data),)
-# the slowest data sets, started first on a pool so that its workers end together
-SLOW_FIRST = (runaway_data, materials_release_data)
+# the groups slowest first (as measured: 5 s down to 0.7 s on the 2-core machine), so
+# that a pool's last tasks are short and its workers end together; the rest, each under
+# 0.6 s, follow in the order of FIGURES
+SLOW_FIRST = (
+    runaway_data,
+    materials_release_data,
+    fig06_data,  # with fig17_data and materials_rh_data (TOGETHER)
+    profiles_data,
+    timeline_data,
+    materials_mu_data,
+    materials_profile_data,
+)
 
 
 def figure_groups(names=None) -> list[list[str]]:

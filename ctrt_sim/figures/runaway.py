@@ -29,6 +29,7 @@ T_TALL = 0.8  # T_ext axis of a panel with folds that are not realizable (they l
 DT = 0.02  # spacing of the tension levels where the boundary is solved (T0)
 H = 5e-4  # central-difference step of the slope d mu_c/d r_c (coin radii)
 RTOL = 1e-8  # solver tolerance of those solves (their noise in the slope: ~2e-5)
+MAP_RTOL = 1e-6  # of the grid that brackets the roots (its slope only brackets them)
 NARROW = 0.1  # half-width of the first bracket round a root (fraction of a grid cell)
 XTOL = 1e-6  # resolution of a root in r_c (coin radii)
 NEAR = 1e-3  # "near T_max": T_ext = (1 - NEAR) T_max
@@ -119,7 +120,7 @@ def slope_map(model, params, r_c, T, r_m=R_M_DEFAULT, tmax=None):
     mu = np.full(R.shape, np.nan)
     valid = np.zeros(R.shape, bool)
     if live.any():
-        d = equilibrium_batch(R[live], TT[live], material=mat, r_m=r_m)
+        d = equilibrium_batch(R[live], TT[live], material=mat, r_m=r_m, rtol=MAP_RTOL)
         mu[live] = np.where(d["valid"], d["mu_c"], np.nan)
         valid[live] = d["valid"]
     with np.errstate(invalid="ignore"):
