@@ -7,7 +7,10 @@ parameter, the friction, the push, the solver), together with the ctrt-sim versi
 that computes it; its digest is the sha256 of that as canonical JSON (sorted keys),
 stored in the last column of ``sweep.csv``. (A point its scene validation rejects is
 digested from its scene as written.) Editing the base file, a single-value grid key,
-the ``[units]`` or upgrading ctrt-sim therefore recomputes the points it changes.
+the ``[units]`` or upgrading ctrt-sim therefore recomputes the points it changes. A
+material that does not ship with ctrt-sim (a user's, registered or installed) is not
+named by the version: its code is in the digest too (:func:`material_code`), so editing
+it recomputes the points that use it.
 
 Rows whose input changed and rows of points no longer in the grid are moved to
 ``sweep.stale.csv`` (which holds the rows the latest run set aside) before anything is
@@ -18,7 +21,9 @@ earlier ctrt-sim, without the digest column, is moved there whole and recomputed
 from __future__ import annotations
 
 import hashlib
+import inspect
 import json
+import marshal
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,9 +54,14 @@ def point_digest(scene_dict: dict) -> str:
         64 hex digits; equal for two points exactly when their normalised inputs are.
     """
     try:
-        scene = {"valid": scene_from_dict(scene_dict, source="sweep point").inputs()}
+        valid = scene_from_dict(scene_dict, source="sweep point")
     except SceneError:
         scene = {"invalid": scene_dict}
+    else:
+        scene = {"valid": valid.inputs()}
+        code = material_code(type(valid.material))
+        if code is not None:  # (a shipped material's digest is as before)
+            scene["material_code"] = code
     text = json.dumps(
         {"ctrt_sim": __version__, "scene": scene},
         sort_keys=True,
@@ -60,6 +70,50 @@ def point_digest(scene_dict: dict) -> str:
         default=str,  # TOML dates in a rejected scene
     )
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def material_code(cls) -> str | None:
+    """The sha256 (hex) of the code of a material class that does not ship with ctrt-sim,
+    None for one that does (the ctrt-sim version names its code).
+
+    The code is each source file that defines the class or one of its bases outside
+    ctrt-sim (so helpers in those files count too); for a class with no source file (one
+    defined in an interactive session), the compiled code of its methods and its other
+    attributes. Equal for the same code, run to run.
+
+    Parameters
+    ----------
+    cls : type
+        A :class:`~ctrt_sim.Material` subclass.
+
+    Returns
+    -------
+    str or None
+    """
+    own = [c for c in cls.__mro__[:-1] if c.__module__.partition(".")[0] != "ctrt_sim"]
+    if not own:
+        return None
+    h = hashlib.sha256()
+    for c in own:
+        try:
+            h.update(Path(inspect.getsourcefile(c)).read_bytes())
+        except (TypeError, OSError):  # no file: its methods' compiled code instead
+            for name, v in sorted(vars(c).items()):
+                h.update(name.encode() + _attribute_code(v))
+    return h.hexdigest()
+
+
+def _attribute_code(v) -> bytes:
+    """A class attribute as bytes: a function's (or property's) compiled code, another
+    value's repr (none for an object known only by its address)."""
+    v = getattr(v, "__func__", v)  # staticmethod, classmethod
+    if isinstance(v, property):
+        return b"".join(_attribute_code(f) for f in (v.fget, v.fset, v.fdel) if f)
+    code = getattr(v, "__code__", None)
+    if code is not None:
+        return marshal.dumps(code)
+    text = repr(v)
+    return b"" if " at 0x" in text else text.encode()
 
 
 @dataclass
