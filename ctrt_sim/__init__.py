@@ -18,6 +18,7 @@ from .errors import (
     NotRealizableError,
     SceneError,
     SolverError,
+    WorkerDiedError,
 )
 from .model.batch import equilibrium_batch, fold_family, release_tension_batch
 from .model.catalog import MATERIALS, get_material, register_material
@@ -54,6 +55,7 @@ __all__ = [
     "Scene",
     "SceneError",
     "SolverError",
+    "WorkerDiedError",
     "T_max",
     "__version__",
     "design",

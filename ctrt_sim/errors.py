@@ -88,6 +88,11 @@ class BeyondLimitError(NoEquilibriumError):
     """A stretch beyond the material's limit (for example Gent's locking stretch)."""
 
 
+class WorkerDiedError(CtrtError):
+    """A worker process of a local pool died (killed by a signal, or out of memory); the
+    message says what was kept."""
+
+
 class SolverError(CtrtError):
     """A numerical solve did not converge; the message gives the state."""
 

@@ -387,3 +387,65 @@ def test_an_interrupt_of_the_figure_pool_keeps_whole_files_and_stops_the_workers
     for p in out.iterdir():  # no temporary left, every PNG whole
         data = p.read_bytes()
         assert p.suffix == ".png" and data[:8] == b"\x89PNG\r\n\x1a\n" and data[-8:-4] == b"IEND"
+
+
+def _pool_workers(pid):
+    """The pool's worker processes of the command ``pid``: forked by its forkserver, so
+    grandchildren (read from /proc)."""
+    parent = {}
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                stat = open(f"/proc/{d}/stat").read()  # noqa: SIM115
+            except OSError:
+                continue
+            parent[int(d)] = int(stat.rpartition(")")[2].split()[1])
+    kids = {p for p, pp in parent.items() if pp == pid}
+    return sorted(p for p, pp in parent.items() if pp in kids)
+
+
+def _kill_a_worker(proc, ready):
+    """SIGKILL one pool worker of ``proc`` once ``ready()``; returns its stderr."""
+    t0 = time.monotonic()
+    while not (ready() and _pool_workers(proc.pid)) and time.monotonic() - t0 < 60:
+        time.sleep(0.01)
+    assert proc.poll() is None, "the command ended before a worker could be killed"
+    os.kill(_pool_workers(proc.pid)[0], signal.SIGKILL)
+    _, se = proc.communicate(timeout=60)
+    return se
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_a_figure_worker_that_dies_is_one_line_naming_what_was_kept(tmp_path):
+    out = tmp_path / "F"
+    proc = start("figures", "--workers", "2", "--out", out, cwd=tmp_path)
+    se = _kill_a_worker(proc, lambda: True)
+    assert proc.returncode == 2 and "Traceback" not in se, se
+    (line,) = se.strip().splitlines()
+    n = len(list(out.iterdir()))
+    assert line.startswith("ctrt-sim: error: a worker process died (killed, or out of memory): ")
+    assert line.endswith(
+        f"{n} of 16 figures written, each whole (in {out}); run again, or with --workers 1"
+    )
+    assert all(p.suffix == ".png" for p in out.iterdir())  # no temporary left
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_a_map_worker_that_dies_is_one_line(tmp_path):
+    from test_cli import toml
+
+    spec = tmp_path / "m.toml"
+    grid = {"from": 0.1, "to": 0.7, "num": 200}
+    spec.write_text(
+        toml({"sweep": {"name": "m"}, "map": {"r_c": grid, "mu_s": dict(grid, to=1.4)}})
+    )
+    proc = start("sweep", spec, "--workers", "2", "--out", tmp_path / "M", cwd=tmp_path)
+    se = _kill_a_worker(proc, lambda: len(_pool_workers(proc.pid)) >= 2)
+    assert proc.returncode == 2 and "Traceback" not in se, se
+    assert se.strip().splitlines() == [
+        "ctrt-sim: error: a worker process died (killed, or out of memory) while solving "
+        "the map: nothing of it was written; run again, or with --workers 1"
+    ]
+    assert not (tmp_path / "M" / "map.csv").exists()

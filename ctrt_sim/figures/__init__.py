@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import CtrtError
+from ..errors import CtrtError, WorkerDiedError
 from ..output._mpl import freeze_layout
 from ..output.writers import atomic_write
 from ._draw import figure, plot_validity
@@ -229,6 +229,7 @@ def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> 
             keep(*item)
         return written
     from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
 
     from .._pool import context, terminate, worker_init
 
@@ -243,6 +244,13 @@ def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> 
                 group = next(g for g in futs if name in g)
                 made.update((n, (png, err)) for n, png, err in futs[group].result())
             keep(name, *made.pop(name))
+    except BrokenProcessPool:
+        terminate(pool)
+        raise WorkerDiedError(
+            f"a worker process died (killed, or out of memory): {len(written)} of "
+            f"{len(names)} figures written, each whole (in {out}); "
+            "run again, or with --workers 1"
+        ) from None
     except BaseException:
         terminate(pool)  # now, not after their figures are made
         raise

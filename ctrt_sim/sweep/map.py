@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import CtrtError, NoEquilibriumError, SolverError
+from ..errors import CtrtError, NoEquilibriumError, SolverError, WorkerDiedError
 from ..model import capstan
 from ..model.batch import release_tension_batch, rim_radius_batch
 from ..model.catalog import get_material
@@ -214,6 +214,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     ``during()`` once the tasks are handed out, then each material's rows are joined as
     its last task comes in. Ctrl-C (or SIGTERM) stops the pool."""
     from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
 
     from .._pool import array_worker_init, context, terminate
 
@@ -244,6 +245,12 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
             for i in sorted(last, key=last.get)
         }
         done = True
+    except BrokenProcessPool:
+        terminate(pool)
+        raise WorkerDiedError(
+            "a worker process died (killed, or out of memory) while solving the map: "
+            "nothing of it was written; run again, or with --workers 1"
+        ) from None
     except BaseException:
         terminate(pool)  # an interrupt or a failed task: stop the other tasks now
         raise
