@@ -200,6 +200,17 @@ def test_gent_is_left_out_beyond_its_locking_stretch():
     assert lo["r_c"].min() > 0.24 and np.all(np.isfinite(lo["T_release"]))
 
 
+@pytest.mark.parametrize("model, params", [("neo-hookean", {}), ("gent", {"J_m": 30})])
+def test_the_release_loci_are_the_scalar_solvers_to_a_tenth_of_a_pixel(model, params):
+    """The loci are solved at the figures' looser tolerance: at every fifth point they are
+    within 1e-4 of their range of the scalar release solve at 1e-8."""
+    mat = cs.get_material(model, **params)
+    lo = F.release_locus(mat, 0.8, n=40)
+    span = np.ptp(lo["T_release"])
+    for x, T in list(zip(lo["r_c"], lo["T_release"], strict=True))[1:-1:5]:
+        assert T == pytest.approx(cs.release_tension(x, 0.8, material=mat), abs=1e-4 * span)
+
+
 def test_timeline_data_matches_the_simulation():
     d = F.timeline_data()
     kinds = [e["kind"] for e in d["events"]]
