@@ -92,9 +92,8 @@ def boundary_root(mat, T: float, lo: float, hi: float, r_m: float = R_M_DEFAULT)
 def slope_map(model, params, r_c, T, r_m=R_M_DEFAULT, tmax=None):
     """``mu_c`` and ``d mu_c/d r_c`` at fixed ``T_ext`` on a grid of ``r_c`` by tension levels.
 
-    All states with ``T_ext < T_max(r_c)`` are solved in one batch, at :data:`MAP_RTOL`;
-    the slope is the grid's (``numpy.gradient`` along ``r_c``) and serves to bracket the
-    boundary (whose roots are solved at :data:`RTOL`).
+    All states with ``T_ext < T_max(r_c)`` in one batch at :data:`MAP_RTOL`; the slope is
+    the grid's (``numpy.gradient`` along ``r_c``): it brackets the roots (at :data:`RTOL`).
 
     Parameters
     ----------

@@ -48,16 +48,64 @@ def atomic_write(path, write) -> Path:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.part-", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
+    tmp, pending = None, []
+    held = _defer_interrupts(pending)  # none can fall between making it and knowing it
     try:
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{path.stem}.part-", suffix=path.suffix, dir=path.parent
+        )
+        os.close(fd)
+        _let_interrupts(held, pending)  # (one that came meanwhile is raised here)
+        held = None
         write(Path(tmp))
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
+        if held is not None:  # (an interrupt that came meanwhile wins over the error)
+            _let_interrupts(held, pending)
         raise
     return path
+
+
+def _defer_interrupts(pending: list):
+    """Hold SIGINT and SIGTERM back: their handlers only note the signal in ``pending``
+    (a signal reaches Python between any two of its steps, and blocking it for this
+    thread does not stop another thread from taking it, so it is held at the handler).
+    Returns the handlers to put back with :func:`_let_interrupts`, or None where
+    handlers cannot be set (not the main thread)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    old = {}
+    try:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            old[sig] = signal.signal(sig, lambda signum, frame: pending.append(signum))
+    except BaseException:  # one came before both were held: as it was
+        _let_interrupts(old, [])
+        raise
+    return old
+
+
+def _let_interrupts(old, pending: list) -> None:
+    """Put the handlers ``old`` back and pass the first deferred signal to its own
+    handler (ctrt-sim's raise ``KeyboardInterrupt``; the default one of SIGTERM ends the
+    process)."""
+    import signal
+
+    if old is None:
+        return
+    for sig, handler in old.items():
+        signal.signal(sig, handler)
+    if pending:
+        handler = old[pending[0]]
+        if callable(handler):
+            handler(pending[0], None)
+        elif handler == signal.SIG_DFL:
+            signal.raise_signal(pending[0])
 
 
 def write_text(path, text: str) -> Path:

@@ -1,0 +1,63 @@
+"""atomic_write never leaves its temporary behind, even when an interrupt arrives the
+moment the temporary exists (the signal is held until its name is known)."""
+
+import os
+import signal
+import sys
+import tempfile
+import threading
+
+import pytest
+
+from ctrt_sim.output import writers
+from ctrt_sim.output.writers import atomic_write
+
+
+class Interrupted(BaseException):
+    """What the test's signal handler raises (as the CLI's handler raises KeyboardInterrupt)."""
+
+
+@pytest.fixture
+def interrupt_on_sigint():
+    def handler(signum, frame):
+        raise Interrupted
+
+    old = signal.signal(signal.SIGINT, handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.parametrize("when", ["made", "written"])
+def test_an_interrupt_as_the_temporary_is_made_or_written_leaves_nothing(
+    tmp_path, monkeypatch, interrupt_on_sigint, when
+):
+    real = tempfile.mkstemp
+
+    def mkstemp_then_signal(*a, **k):
+        made = real(*a, **k)
+        if when == "made":  # the signal lands the moment the file exists
+            os.kill(os.getpid(), signal.SIGINT)
+        return made
+
+    def write(p):
+        p.write_text("half")
+        os.kill(os.getpid(), signal.SIGINT)
+        p.write_text("whole")
+
+    monkeypatch.setattr(writers.tempfile, "mkstemp", mkstemp_then_signal)
+    idle = threading.Event()  # another thread, as numpy's: it may take the signal
+    other = threading.Thread(target=idle.wait)
+    other.start()
+    try:
+        with pytest.raises(Interrupted):
+            atomic_write(tmp_path / "a.txt", write if when == "written" else lambda p: None)
+    finally:
+        idle.set()
+        other.join()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_written_file_is_whole_and_the_temporary_gone(tmp_path):
+    p = atomic_write(tmp_path / "b.csv", lambda q: q.write_text("x,y\n"))
+    assert p.read_text() == "x,y\n" and [f.name for f in tmp_path.iterdir()] == ["b.csv"]
