@@ -100,13 +100,15 @@ FIGURES = {
 
 
 # data functions that share solved curves (see shared_curves): made in one process
-TOGETHER = ((fig06_data, fig17_data, materials_rh_data),)
-# the groups slowest first (as measured: 5 s down to 0.7 s on the 2-core machine), so
+TOGETHER = (
+    (fig06_data, fig17_data, materials_rh_data),
+    (runaway_data, materials_release_data),  # the same release loci
+)
+# the groups slowest first (as measured: 9 s down to 0.7 s on the 2-core machine), so
 # that a pool's last tasks are short and its workers end together; the rest, each under
 # 0.6 s, follow in the order of FIGURES
 SLOW_FIRST = (
-    runaway_data,
-    materials_release_data,
+    runaway_data,  # with materials_release_data (TOGETHER)
     fig06_data,  # with fig17_data and materials_rh_data (TOGETHER)
     profiles_data,
     timeline_data,

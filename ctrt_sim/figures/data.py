@@ -27,6 +27,8 @@ FIG16_RC = (0.2, 0.3, 0.5, 0.7)
 FIG17_MU = (0.6, 0.8, 1.1)  # 1.1: latex on aluminium (paper ref. 16)
 SCENE = "classic_quarter.toml"
 CTRT_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
+RELEASE_MU = (0.6, 1.1)  # the release loci's static frictions (1.1: latex on aluminium)
+RELEASE_N = 60  # their points along r_c in [0.05, 0.95], before refinement
 
 
 def materials():
@@ -310,7 +312,30 @@ def materials_mu_data(r_cs=(0.5, 0.3), r_m=R_M):
     )
 
 
-def materials_release_data(mus=(0.6, 1.1), r_m=R_M, n=60):
+def release_lines(material, mus=RELEASE_MU, r_m=R_M, n=RELEASE_N):
+    """The release loci ``T_release(r_c)`` at each static friction ``mus`` on ``0.05 <=
+    r_c <= 0.95`` (:func:`release_loci`): the materials' release figure and the runaway
+    figure draw the same ones, solved once in a run (:func:`shared_curves`).
+
+    Parameters
+    ----------
+    material : str or Material
+        The sheet.
+    mus : sequence of float
+        The static frictions.
+    r_m : float
+        The held edge.
+    n : int
+        Points along ``r_c`` before refinement.
+
+    Returns
+    -------
+    list of dict
+    """
+    return release_loci(material, mus, r_m=r_m, n=n, lo=0.05, hi=0.95)
+
+
+def materials_release_data(mus=RELEASE_MU, r_m=R_M, n=RELEASE_N):
     """Extra: release tension ``T_release(r_c)`` (``mu_c = mu_s``) for the four
     materials and the largest tension a fold carries, ``T_max(r_c)``.
 
@@ -333,7 +358,7 @@ def materials_release_data(mus=(0.6, 1.1), r_m=R_M, n=60):
         tm = equilibrium_batch(r_c, 0.0, material=m, r_m=r_m)["T_max"]
         ok = np.isfinite(tm) & m.top_within_limit(r_c)
         out["tmax"][k] = dict(r_c=r_c[ok], T_max=tm[ok])
-        out["release"][k] = release_loci(m, mus, r_m=r_m, n=n, lo=0.05, hi=0.95)
+        out["release"][k] = release_lines(m, mus, r_m, n)
     return out
 
 

@@ -17,12 +17,12 @@ import numpy as np
 from .._checks import R_M_DEFAULT
 from ..errors import CtrtError, SolverError
 from ..model._roots import brent
-from ..model.batch import equilibrium_batch, release_tension_batch
+from ..model.batch import equilibrium_batch
 from ..model.catalog import get_material, label, shipped
 from ..model.equilibrium import equilibrium
 from ..output._mpl import caption, figure
+from .data import RELEASE_MU, release_lines
 
-RELEASE_MU = (0.6, 1.1)  # 1.1: latex on aluminium (paper ref. 16)
 TRICK_RANGE = (0.2, 0.5)  # paper Sect. 2.1.2: "the range of stretches is 0.2 < r_c < 0.5"
 T_TOP = 0.4  # T_ext axis (T0)
 T_TALL = 0.8  # T_ext axis of a panel with folds that are not realizable (they lie near T_max)
@@ -305,12 +305,8 @@ def _panel_data(mat, grid, r_m):
     top = T_TOP if unreal is None else T_TALL  # a taller axis shows them (near T_max)
     levels = np.linspace(0.0, top, round(top / DT) + 1)
     d = slope_map(mat.name, mat.params(), r_c, levels, r_m, tmax)
-    rel = np.full((len(RELEASE_MU), len(r_c)), np.nan)
+    rel = release_lines(mat, RELEASE_MU, r_m)  # as the materials' release figure
     ok = np.isfinite(tmax)
-    if ok.any():  # every friction in one batch
-        rel[:, ok] = release_tension_batch(
-            r_c[ok][None, :], np.asarray(RELEASE_MU)[:, None], material=mat, r_m=r_m
-        )["T_release"]
     fall = falling_region(mat, r_c, levels, d["slope"], tmax, r_m)
     line_r, line_t = r_c[ok], tmax[ok]
     if unreal is not None:  # the region's closing point is on the T_max line too
@@ -324,7 +320,7 @@ def _panel_data(mat, grid, r_m):
         r_c=r_c,
         lock=lock,
         top=top,
-        release=dict(zip(RELEASE_MU, rel, strict=True)),
+        release={mu: (c["r_c"], c["T_release"]) for mu, c in zip(RELEASE_MU, rel, strict=True)},
         falling=fall,
         unrealizable=unreal,
         T_max_line=(line_r, line_t),
@@ -340,9 +336,10 @@ def runaway_data(n_r: int = 72, r_m: float = R_M_DEFAULT) -> dict:
     limit ``lock``, None: none), ``top`` (its ``T_ext`` axis), ``T_max_line``, the
     :func:`slope_map` on levels :data:`DT` apart, ``falling`` (:func:`falling_region`),
     ``unrealizable`` (:func:`unrealizable`), ``release`` (each friction of
-    :data:`RELEASE_MU` to the release tension against ``r_c``, ``nan`` where the pocket
-    cannot hold) and ``boundary_at_rest`` (the root ``r_b(0)``, None where ``mu_c``
-    never falls at rest). Lengths in coin radii, tensions in T0.
+    :data:`RELEASE_MU` to its release locus ``(r_c, T_release)``, where the pocket holds at
+    rest: :func:`~ctrt_sim.figures.data.release_lines`, as the materials' release figure)
+    and ``boundary_at_rest`` (the root ``r_b(0)``, None where ``mu_c`` never falls at
+    rest). Lengths in coin radii, tensions in T0.
 
     Parameters
     ----------
@@ -405,15 +402,16 @@ def _visible_unrealizable(p) -> bool:
 
 
 def _panel(ax, d, p):
-    r_c = p["r_c"]
     ax.set_facecolor("0.85")  # no fold: above T_max
     _regions(ax, p)
     ax.plot(*p["T_max_line"], color="black", lw=1.2, label=TMAX_LABEL)
     for mu, ls in zip(RELEASE_MU, ("--", ":"), strict=True):
-        rel = p["release"][mu]
-        ok = np.isfinite(rel)  # none where the pocket cannot hold at rest
         ax.plot(
-            r_c[ok], rel[ok], ls, color="black", lw=1.3, label=rf"release tension, $\mu_s$ = {mu:g}"
+            *p["release"][mu],
+            ls,
+            color="black",
+            lw=1.3,
+            label=rf"release tension, $\mu_s$ = {mu:g}",
         )
     if p["lock"] is not None:
         ax.axvspan(d["r_c"][0], p["lock"], facecolor="0.45", hatch="\\\\", edgecolor="0.3")

@@ -26,8 +26,8 @@ def test_groups_cover_every_figure_once_slowest_first():
     groups = F.figure_groups()
     flat = [n for g in groups for n in g]
     assert sorted(flat) == sorted(F.FIGURES) and len(flat) == len(set(flat))
-    firsts = [F.FIGURES[g[0]][0] for g in groups[: len(F.SLOW_FIRST)]]
-    assert firsts == list(F.SLOW_FIRST)
+    for g, fn in zip(groups, F.SLOW_FIRST, strict=False):  # (a group's first figure may be
+        assert fn in {F.FIGURES[n][0] for n in g}  # of another data function of TOGETHER)
     for g in groups:  # the figures of one data function are in one group
         fns = {F.FIGURES[n][0] for n in g}
         assert all(F.FIGURES[n][0] not in fns for h in groups if h is not g for n in h)

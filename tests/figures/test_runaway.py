@@ -147,3 +147,15 @@ def test_the_figure_draws(data, fig):
     assert all(
         ax.get_xlabel() or ax.get_ylabel() or ax.get_title() or ax.get_legend() for ax in fig.axes
     )
+
+
+def test_the_release_lines_are_the_materials_release_loci(data):
+    """The runaway figure draws the loci of the materials' release figure (one solve for
+    both in a run): the same points, closed at T_ext = 0 where the pocket stops holding."""
+    from ctrt_sim.figures.data import RELEASE_MU, release_lines
+
+    p = next(p for p in data["panels"] if p["model"] == "neo-hookean")
+    for mu, locus in zip(RELEASE_MU, release_lines(cs.get_material("neo-hookean")), strict=True):
+        r, t = p["release"][mu]
+        assert np.array_equal(r, locus["r_c"]) and np.array_equal(t, locus["T_release"])
+        assert locus["ends"] and t[np.argmin(np.abs(r - locus["ends"][0]))] == 0.0
