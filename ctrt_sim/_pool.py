@@ -46,3 +46,14 @@ def terminate(pool) -> None:
     """Stop a ``ProcessPoolExecutor``'s worker processes now, not after their tasks."""
     for proc in list((getattr(pool, "_processes", None) or {}).values()):
         proc.terminate()
+
+
+def close(pool, now: bool = False) -> None:
+    """Shut ``pool`` down and wait for its manager thread; with ``now``, its workers are
+    stopped first (:func:`terminate`), so the wait is short. Never left to the
+    interpreter's exit: there, Python 3.11's hook that wakes the pool's thread can race
+    the thread closing its pipe and print ``OSError: Bad file descriptor`` after an
+    interrupt's one line."""
+    if now:
+        terminate(pool)
+    pool.shutdown(wait=True, cancel_futures=True)

@@ -233,11 +233,12 @@ def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> 
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    from .._pool import context, terminate, worker_init
+    from .._pool import close, context, worker_init
 
     pool = ProcessPoolExecutor(
         min(workers, len(groups)), mp_context=context(), initializer=worker_init
     )
+    done = False
     try:
         futs = {tuple(g): pool.submit(_render_list, g) for g in groups}
         made: dict = {}
@@ -246,16 +247,13 @@ def make_figures(out, names=None, log=None, on_error=None, workers: int = 1) -> 
                 group = next(g for g in futs if name in g)
                 made.update((n, (png, err)) for n, png, err in futs[group].result())
             keep(name, *made.pop(name))
+        done = True
     except BrokenProcessPool:
-        terminate(pool)
         raise WorkerDiedError(
             f"a worker process died (killed, or out of memory): {len(written)} of "
             f"{len(names)} figures written, each whole (in {out}); "
             "run again, or with --workers 1"
         ) from None
-    except BaseException:
-        terminate(pool)  # now, not after their figures are made
-        raise
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+    finally:  # an interrupt or a failure: the other figures stop now, not once made
+        close(pool, now=not done)
     return written

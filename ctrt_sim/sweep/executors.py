@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from .._pool import context, terminate, worker_init
+from .._pool import close, context, worker_init
 from .._version import __version__
 from ..errors import CtrtError
 from .spec import RESULT_COLUMNS
@@ -94,11 +94,8 @@ def run_local(tasks, workers, run, record):
                 else:
                     suspects.update(t[0] for t in broken)
                     pending.extendleft(reversed(broken))
-    except KeyboardInterrupt:  # the points in flight are abandoned (a re-run computes them)
-        terminate(pool)
-        raise
-    finally:
-        pool.shutdown(wait=not running, cancel_futures=True)
+    finally:  # points still in flight (an interrupt, a failed record) are abandoned now
+        close(pool, now=bool(running))  # (a re-run computes them)
 
 
 def dask_client(address: str | None):

@@ -216,7 +216,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    from .._pool import array_worker_init, context, terminate
+    from .._pool import array_worker_init, close, context
 
     chunks = local_chunks(spec, workers)
     ctx = context()
@@ -246,16 +246,12 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
         }
         done = True
     except BrokenProcessPool:
-        terminate(pool)
         raise WorkerDiedError(
             "a worker process died (killed, or out of memory) while solving the map: "
             "nothing of it was written; run again, or with --workers 1"
         ) from None
-    except BaseException:
-        terminate(pool)  # an interrupt or a failed task: stop the other tasks now
-        raise
-    finally:
-        pool.shutdown(wait=done, cancel_futures=True)
+    finally:  # an interrupt, a failed task or a dead worker: the other tasks stop now
+        close(pool, now=not done)
     return out
 
 
