@@ -1,5 +1,6 @@
 """The local process pools of the map, the sweep and the figures: one start method,
-one worker initializer, one way to stop the workers at once."""
+one worker initializer (which also registers the session's own materials), one way to
+stop the workers at once."""
 
 from __future__ import annotations
 
@@ -13,14 +14,58 @@ def context():
     return mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
 
 
-def worker_init() -> None:
-    """A worker's initializer: Ctrl-C is the parent's to handle, not the worker's."""
+def materials_payload() -> bytes | None:
+    """The materials registered in this process that a worker would not find by itself
+    (:func:`ctrt_sim.model.catalog.session_materials`), pickled for the workers: by
+    value where their module cannot be imported there (a class typed in a notebook or
+    an interactive session: ``cloudpickle``), else by reference; None if there are none.
+
+    Returns
+    -------
+    bytes or None
+    """
+    from .model.catalog import session_materials
+
+    classes = session_materials()
+    if not classes:
+        return None
+    import cloudpickle
+
+    return cloudpickle.dumps(classes)
+
+
+def adopt_materials(payload: bytes | None) -> None:
+    """Register the materials of :func:`materials_payload` in this process (a worker). If
+    they cannot be loaded here, the reason is kept: an unknown material then says so."""
+    if payload is None:
+        return
+    import pickle
+
+    from .model import catalog
+
+    try:
+        catalog.adopt(pickle.loads(payload))
+    except Exception as e:  # a user's class: whatever fails, kept for the message
+        catalog.HANDOVER_ERROR = f"{type(e).__name__}: {e}"
+
+
+def with_materials(materials: bytes | None, fn, *args):
+    """``fn(*args)`` after :func:`adopt_materials`: a task for a Dask worker, which has
+    no initializer of ours."""
+    adopt_materials(materials)
+    return fn(*args)
+
+
+def worker_init(materials: bytes | None = None) -> None:
+    """A worker's initializer: Ctrl-C is the parent's to handle, not the worker's; the
+    parent's own materials (:func:`materials_payload`) are registered."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    adopt_materials(materials)
 
 
-def array_worker_init() -> None:
+def array_worker_init(materials: bytes | None = None) -> None:
     """:func:`worker_init` for a worker that allocates and frees numpy arrays by the
     thousand (the map's): glibc's malloc is told to keep the heap it grows. By default
     every array over 128 KiB is mapped afresh and the heap's top handed back, and each of
@@ -29,7 +74,7 @@ def array_worker_init() -> None:
     C library) nothing changes."""
     import sys
 
-    worker_init()
+    worker_init(materials)
     if not sys.platform.startswith("linux"):
         return
     import ctypes
@@ -50,10 +95,10 @@ def terminate(pool) -> None:
 
 def close(pool, now: bool = False) -> None:
     """Shut ``pool`` down and wait for its manager thread; with ``now``, its workers are
-    stopped first (:func:`terminate`), so the wait is short. Never left to the
-    interpreter's exit: there, Python 3.11's hook that wakes the pool's thread can race
-    the thread closing its pipe and print ``OSError: Bad file descriptor`` after an
-    interrupt's one line."""
+    stopped first (:func:`terminate`), so the wait is short. Not left to the
+    interpreter's exit, where Python 3.11's hook that wakes the pool's thread may race
+    the thread closing its pipe (the likely source of an ``OSError: Bad file
+    descriptor`` traceback seen once after an interrupted sweep's one line)."""
     if now:
         terminate(pool)
     pool.shutdown(wait=True, cancel_futures=True)

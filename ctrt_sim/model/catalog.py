@@ -31,6 +31,8 @@ _PALETTE = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:
 
 MATERIALS: dict[str, type[Material]] = {cls.name: cls for cls in SHIPPED}
 _entry_points_read = False
+_INSTALLED: set[str] = set()  # the names registered from entry points
+HANDOVER_ERROR = ""  # why a worker could not load its parent's materials (see adopt)
 
 
 def register_material(cls: type[Material]) -> type[Material]:
@@ -40,7 +42,10 @@ def register_material(cls: type[Material]) -> type[Material]:
     declared as :class:`Parameter`, and an energy in units of the small-strain
     shear modulus (at the reference state ``W_1 = W_2 = 0``, ``W_11 = 4``,
     ``W_12 = 2``, evaluated with the default parameters). Registering the same
-    class twice is harmless; usable as a class decorator.
+    class twice is harmless, and a class defined again under the same module and name
+    (a notebook cell run twice) replaces the old one; usable as a class decorator. The
+    process pools of sweeps and maps, and a Dask cluster's workers, are handed the
+    classes registered here (by value where their module cannot be imported there).
 
     Parameters
     ----------
@@ -85,13 +90,50 @@ def register_material(cls: type[Material]) -> type[Material]:
             "such as 'ogden1' (letters, digits, '-' and '_')"
         )
     have = MATERIALS.get(name)
-    if have is not None and have is not cls:
+    if have is not None and have is not cls and not _redefined(have, cls):
         raise InputError(
             f"register_material: the name {name!r} is taken by {have.__module__}.{have.__name__}"
         )
     _check_declaration(cls)
     MATERIALS[name] = cls
     return cls
+
+
+def _redefined(have, cls) -> bool:
+    """Whether ``cls`` is ``have`` defined again (a notebook cell run twice): the same
+    module and name, not a shipped class. It then replaces ``have``."""
+    return (
+        have not in SHIPPED
+        and have.__module__ == cls.__module__
+        and have.__qualname__ == cls.__qualname__
+    )
+
+
+def session_materials() -> tuple[type[Material], ...]:
+    """The classes registered in this process that another process would not find by
+    itself (neither shipped nor installed under the entry points): what the pools hand
+    their workers (see :func:`adopt`).
+
+    Returns
+    -------
+    tuple of type
+    """
+    return tuple(
+        cls for name, cls in MATERIALS.items() if cls not in SHIPPED and name not in _INSTALLED
+    )
+
+
+def adopt(classes) -> None:
+    """Register ``classes`` that the process which handed them over has checked (a pool's
+    worker is given its parent's :func:`session_materials`); each replaces a class of
+    the same name.
+
+    Parameters
+    ----------
+    classes : iterable of type
+    """
+    for cls in classes:
+        MATERIALS[cls.name] = cls
 
 
 def _check_declaration(cls) -> None:
@@ -150,6 +192,7 @@ def _read_entry_points() -> None:
                 f"{getattr(cls, 'name', None)!r}, not {ep.name!r}"
             )
         register_material(cls)
+        _INSTALLED.add(ep.name)
 
 
 def names() -> tuple[str, ...]:
@@ -179,8 +222,13 @@ def material_class(name: str) -> type[Material]:
     if key not in MATERIALS:
         _read_entry_points()
     if key not in MATERIALS:
+        why = HANDOVER_ERROR and (
+            "; this worker could not load the materials registered in the process that "
+            f"started it ({HANDOVER_ERROR})"
+        )
         raise InputError(
-            f"material = {name!r}: must be one of {', '.join(MATERIALS)}{suggest(key, MATERIALS)}",
+            f"material = {name!r}: must be one of {', '.join(MATERIALS)}"
+            f"{suggest(key, MATERIALS)}{why}",
             key="material",
         )
     return MATERIALS[key]

@@ -12,9 +12,10 @@ its ``allowed-failures``, 3 by default); a task that raises is retried
 
 from __future__ import annotations
 
+import uuid
 from collections import deque
 
-from .._pool import close, context, worker_init
+from .._pool import close, context, materials_payload, with_materials, worker_init
 from .._version import __version__
 from ..errors import CtrtError
 from .spec import RESULT_COLUMNS
@@ -52,9 +53,10 @@ def run_local(tasks, workers, run, record):
     ctx = context()
     pending = deque(tasks)
     suspects: set = set()
+    mats = (materials_payload(),)  # the materials registered in this process
 
     def new_pool():
-        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=worker_init)
+        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=worker_init, initargs=mats)
 
     pool = new_pool()
     running: dict = {}
@@ -180,6 +182,16 @@ def failure_text(err: BaseException) -> str:
     return f"{kind}: {' '.join(str(err).split())}"
 
 
+def _submit(client, mats, fn, *args, **kw):
+    """``client.submit`` of ``fn(*args)``, with this process's own materials (``mats``,
+    :func:`~ctrt_sim._pool.materials_payload`) when it has some; the task keeps the
+    name of ``fn`` on the cluster's dashboard."""
+    if mats is None:
+        return client.submit(fn, *args, **kw)
+    key = f"{getattr(fn, '__name__', 'task')}-{uuid.uuid4().hex}"
+    return client.submit(with_materials, mats, fn, *args, key=key, **kw)
+
+
 def run_dask_calls(client, calls, done, *, retries: int = DASK_RETRIES):
     """Run every call on the cluster at once and hand each result over as it arrives;
     stop at the first call that fails for good (the rest are cancelled).
@@ -203,8 +215,9 @@ def run_dask_calls(client, calls, done, *, retries: int = DASK_RETRIES):
     from distributed import as_completed
 
     futs = {}
+    mats = materials_payload()  # the materials registered in this process
     for key, fn, args in calls:
-        f = client.submit(fn, *args, retries=retries, pure=False)
+        f = _submit(client, mats, fn, *args, retries=retries, pure=False)
         futs[f.key] = (key, f)
     try:
         for f in as_completed([f for _, f in futs.values()], loop=client.loop):
@@ -243,6 +256,7 @@ def run_dask(tasks, client, limit, run, record, retries: int = 0):
     pending = deque(tasks)
     ac = as_completed(loop=client.loop)
     meta = {}  # future key -> (point key, future)
+    mats = materials_payload()  # the materials registered in this process
 
     def window():
         n = cluster_threads(client)
@@ -250,7 +264,7 @@ def run_dask(tasks, client, limit, run, record, retries: int = 0):
 
     def submit():
         key, scene, source = pending.popleft()
-        f = client.submit(run, scene, source, pure=False, retries=retries)
+        f = _submit(client, mats, run, scene, source, pure=False, retries=retries)
         meta[f.key] = (key, f)
         ac.add(f)
 

@@ -216,7 +216,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    from .._pool import array_worker_init, close, context
+    from .._pool import array_worker_init, close, context, materials_payload
 
     chunks = local_chunks(spec, workers)
     ctx = context()
@@ -230,7 +230,10 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     want: dict[int, list] = {i: [] for i in range(len(spec.materials))}
     futs: dict[int, list] = {i: [] for i in want}
     pool = ProcessPoolExecutor(
-        min(workers, len(chunks)), mp_context=ctx, initializer=array_worker_init
+        min(workers, len(chunks)),
+        mp_context=ctx,
+        initializer=array_worker_init,
+        initargs=(materials_payload(),),  # the materials registered in this process
     )
     done = False
     try:
