@@ -17,7 +17,7 @@ from collections import deque
 
 from .._pool import close, context, materials_payload, with_materials, worker_init
 from .._version import __version__
-from ..errors import CtrtError
+from ..errors import CtrtError, WorkerDiedError
 from .spec import RESULT_COLUMNS
 
 DASK_RETRIES = 2  # a task that raises is run again this many times before it fails
@@ -48,7 +48,6 @@ def run_local(tasks, workers, run, record):
         ``record(key, row)`` for each finished point.
     """
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-    from concurrent.futures.process import BrokenProcessPool
 
     ctx = context()
     pending = deque(tasks)
@@ -60,31 +59,32 @@ def run_local(tasks, workers, run, record):
 
     pool = new_pool()
     running: dict = {}
+    idle_breaks = 0
     try:
         while pending or running:
             isolate = bool(suspects)
-            if isolate and not running:  # suspects first, alone
+            if not isolate:
+                ok = _start(pool, pending, running, workers, run)
+            elif not running:  # suspects first, alone
                 i = next(i for i, t in enumerate(pending) if t[0] in suspects)
                 pending.rotate(-i)
-                task = pending.popleft()
-                running[pool.submit(run, task[1], task[2])] = task
-            while not isolate and pending and len(running) < workers:
-                task = pending.popleft()
-                running[pool.submit(run, task[1], task[2])] = task
+                ok = _start(pool, pending, running, 1, run)
+            else:
+                ok = True
+            if not ok and not running:  # a worker died with no point of ours on it
+                idle_breaks += 1
+                if idle_breaks > IDLE_BREAKS:
+                    raise WorkerDiedError(
+                        f"the sweep's worker processes died {idle_breaks} times in a row with "
+                        "no point running (killed, or out of memory): the finished points are "
+                        "kept; run again"
+                    )
+                pool.shutdown(wait=True, cancel_futures=True)
+                pool = new_pool()
+                continue
+            idle_breaks = 0
             done, _ = wait(running, return_when=FIRST_COMPLETED)
-            broken = []
-            for f in done:
-                task = running.pop(f)
-                try:
-                    res = f.result()
-                except BrokenProcessPool:
-                    broken.append(task)
-                    continue
-                except Exception as e:  # pickling problems and the like
-                    res = dict.fromkeys(RESULT_COLUMNS)
-                    res.update(status="error", error=f"{type(e).__name__}: {e}")
-                suspects.discard(task[0])
-                record(task[0], res)
+            broken = _collect(done, running, suspects, record)
             if broken:
                 broken += list(running.values())
                 running.clear()
@@ -98,6 +98,44 @@ def run_local(tasks, workers, run, record):
                     pending.extendleft(reversed(broken))
     finally:  # points still in flight (an interrupt, a failed record) are abandoned now
         close(pool, now=bool(running))  # (a re-run computes them)
+
+
+IDLE_BREAKS = 3  # pools replaced in a row because a worker died with no point on it
+
+
+def _start(pool, pending, running, n, run) -> bool:
+    """Submit points from the front of ``pending`` until ``n`` are running; False if the
+    pool broke since the last wait (a worker died): the point goes back to the front."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    while pending and len(running) < n:
+        task = pending.popleft()
+        try:
+            running[pool.submit(run, task[1], task[2])] = task
+        except BrokenProcessPool:
+            pending.appendleft(task)
+            return False
+    return True
+
+
+def _collect(done, running, suspects, record) -> list:
+    """Record the finished points of ``done``; returns those whose worker died."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    broken = []
+    for f in done:
+        task = running.pop(f)
+        try:
+            res = f.result()
+        except BrokenProcessPool:
+            broken.append(task)
+            continue
+        except Exception as e:  # pickling problems and the like
+            res = dict.fromkeys(RESULT_COLUMNS)
+            res.update(status="error", error=f"{type(e).__name__}: {e}")
+        suspects.discard(task[0])
+        record(task[0], res)
+    return broken
 
 
 def dask_client(address: str | None):

@@ -293,6 +293,35 @@ def test_failing_and_crashing_points_are_recorded_and_the_sweep_goes_on(tmp_path
     assert "died" in res.rows[("0.4", "0.8")]["error"]
 
 
+def test_a_pool_that_broke_since_the_last_wait_keeps_the_point_in_line():
+    """A worker can die between the pool's last results and the next submission: that
+    point goes back to the front of the line (the dead worker's own point is then
+    isolated), never a BrokenProcessPool out of the sweep."""
+    from collections import deque
+    from concurrent.futures.process import BrokenProcessPool
+
+    from ctrt_sim.sweep import executors
+
+    class Broken:
+        def submit(self, *args):
+            raise BrokenProcessPool("a child process terminated abruptly")
+
+    pending, running = deque([("a", {}, "a"), ("b", {}, "b")]), {}
+    assert not executors._start(Broken(), pending, running, 2, run_point)
+    assert list(pending) == [("a", {}, "a"), ("b", {}, "b")] and not running
+
+
+def test_workers_that_keep_dying_with_no_point_running_end_the_sweep(tmp_path, monkeypatch):
+    from ctrt_sim.errors import WorkerDiedError
+    from ctrt_sim.sweep import executors
+
+    calls = []
+    monkeypatch.setattr(executors, "_start", lambda *a: calls.append(1) and False)
+    with pytest.raises(WorkerDiedError, match="died 4 times in a row with no point running"):
+        executors.run_local([("a", {}, "a")], 1, run_point, lambda k, r: None)
+    assert len(calls) == executors.IDLE_BREAKS + 1  # bounded: no endless new pools
+
+
 def test_progress_bar_only_when_asked():
     class S:
         text = ""
