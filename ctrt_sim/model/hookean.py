@@ -8,7 +8,9 @@ tension at the hole, ``2 l1 + l2 = 3``; region 3 (``s = +1``):
 The bottom tension is derived here from the region-2 solution (the paper's
 Eq. 15 is misprinted: a sign and a factor r_c); it reproduces Eq. (18):
 ``T_bottom = (3/2) (r_h^2 - r_c^2 - r_c r_h^2 ln(r_h^2/r_c^2)) / (3 r_c^2 + r_h^2)``.
-All functions are pure and take plain floats.
+All functions are pure and take plain floats; each formula is written once, over
+the logarithm it is given (``math.log`` here, ``numpy.log`` for the ``*_vec`` versions
+on arrays that the batch solvers use).
 """
 
 from __future__ import annotations
@@ -32,9 +34,13 @@ def region2_coeffs(r_c: float, r_h: float) -> tuple[float, float]:
     tuple of float
         ``(A2, B2)``.
     """
-    x = math.log(r_h * r_h / (r_c * r_c))
+    return _region2(r_c, r_h, math.log)
+
+
+def _region2(r_c, r_h, log):
+    x = log(r_h * r_h / (r_c * r_c))
     B2 = r_c * r_h * r_h * (1.0 - 0.75 * r_c * x) / (3.0 * r_c * r_c + r_h * r_h)
-    A2 = 3.0 * B2 / (r_h * r_h) + 1.5 * math.log(r_h)
+    A2 = 3.0 * B2 / (r_h * r_h) + 1.5 * log(r_h)
     return A2, B2
 
 
@@ -51,8 +57,16 @@ def hole_radius(r_c: float, r_h: float) -> float:
     float
         ``R_h`` in coin radii.
     """
-    A2, B2 = region2_coeffs(r_c, r_h)
-    return A2 * r_h + B2 / r_h - 1.5 * r_h * math.log(r_h)
+    return _hole(r_c, r_h, math.log)
+
+
+def _hole(r_c, r_h, log):
+    return _R2(*_region2(r_c, r_h, log), r_h, log)
+
+
+def _R2(A2, B2, r, log):
+    """``R2(r)`` of Eq. (8) in region 2."""
+    return A2 * r + B2 / r - 1.5 * r * log(r)
 
 
 def region3_coeffs(r_h: float, R_h: float) -> tuple[float, float]:
@@ -90,7 +104,11 @@ def T_bottom(r_c: float, r_h: float) -> float:
     float
         ``T_bottom`` in T0 (<= 0 where the fold is not tensile).
     """
-    x = math.log(r_h * r_h / (r_c * r_c))
+    return _T_bottom(r_c, r_h, math.log)
+
+
+def _T_bottom(r_c, r_h, log):
+    x = log(r_h * r_h / (r_c * r_c))
     return 1.5 * (r_h * r_h - r_c * r_c - r_c * r_h * r_h * x) / (3.0 * r_c * r_c + r_h * r_h)
 
 
@@ -125,7 +143,15 @@ def T_ext(r_c: float, r_h: float, r_m: float = 1.2) -> float:
     float
         ``T_ext`` in T0.
     """
-    A3, B3 = region3_coeffs(r_h, hole_radius(r_c, r_h))
+    return _T_ext(r_c, r_h, r_m, math.log)
+
+
+def _T_ext(r_c, r_h, r_m, log):
+    return _edge_tension(*region3_coeffs(r_h, _hole(r_c, r_h, log)), r_m)
+
+
+def _edge_tension(A3, B3, r_m):
+    """``T_r(r_m)`` (Eq. 9, region 3) of ``R3 = A3 r + B3/r``."""
     R_m = A3 * r_m + B3 / r_m
     return 0.5 * (r_m / R_m) * (3.0 * A3 - B3 / (r_m * r_m) - 3.0)
 
@@ -145,10 +171,7 @@ def T_max(r_c: float, r_m: float = 1.2) -> float:
     float
         ``T_max`` in T0.
     """
-    A3 = (1.0 + 3.0 * r_c) / (4.0 * r_c)
-    B3 = 3.0 * r_c * r_c * (A3 - 1.0)
-    R_m = A3 * r_m + B3 / r_m
-    return 0.5 * (r_m / R_m) * (3.0 * A3 - B3 / (r_m * r_m) - 3.0)
+    return _edge_tension(*region3_coeffs(r_c, 1.0), r_m)
 
 
 def rest_hole(r_c: float) -> float:
@@ -175,16 +198,17 @@ def min_fold_slope(r_c: float, r_h: float) -> float:
         The smallest ``-R'`` in region 2 (> 0: realizable).
     """
     A2, B2 = region2_coeffs(r_c, r_h)
-
-    def l1(r):
-        return -A2 + B2 / (r * r) + 1.5 * math.log(r) + 1.5
-
-    cands = [l1(r_c), l1(r_h)]
+    cands = [_fold_slope(A2, B2, r, math.log) for r in (r_c, r_h)]
     if B2 > 0:
         rs = math.sqrt(4.0 * B2 / 3.0)
         if r_c < rs < r_h:
-            cands.append(l1(rs))
+            cands.append(_fold_slope(A2, B2, rs, math.log))
     return min(cands)
+
+
+def _fold_slope(A2, B2, r, log):
+    """``-R2'(r)`` in region 2."""
+    return -A2 + B2 / (r * r) + 1.5 * log(r) + 1.5
 
 
 def profile(r_c: float, r_h: float, r_m: float, n: int):
@@ -211,11 +235,9 @@ def profile(r_c: float, r_h: float, r_m: float, n: int):
     r2 = np.linspace(r_c, r_h, n)
     r3 = np.linspace(r_h, r_m, n)
     R1 = r1 / r_c
-    R2 = A2 * r2 + B2 / r2 - 1.5 * r2 * np.log(r2)
+    R2 = _R2(A2, B2, r2, np.log)
     R3 = A3 * r3 + B3 / r3
-    l1 = np.concatenate(
-        [np.full(n, 1.0 / r_c), -(A2 - B2 / r2**2 - 1.5 * np.log(r2) - 1.5), A3 - B3 / r3**2]
-    )
+    l1 = np.concatenate([np.full(n, 1.0 / r_c), _fold_slope(A2, B2, r2, np.log), A3 - B3 / r3**2])
     r = np.concatenate([r1, r2, r3])
     R = np.concatenate([R1, R2, R3])
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -225,7 +247,8 @@ def profile(r_c: float, r_h: float, r_m: float, n: int):
 
 
 # ----------------------------------------------------------------------------- arrays
-# The same formulas on numpy arrays, element by element (the batch solvers' closed form).
+# The same formulas on numpy arrays, element by element (the batch solvers' closed form):
+# the private ones above, given numpy's logarithm.
 
 
 def hole_radius_vec(r_c, r_h):
@@ -243,17 +266,7 @@ def hole_radius_vec(r_c, r_h):
     """
     import numpy as np
 
-    A2, B2 = _region2_coeffs_vec(r_c, r_h)
-    return A2 * r_h + B2 / r_h - 1.5 * r_h * np.log(r_h)
-
-
-def _region2_coeffs_vec(r_c, r_h):
-    import numpy as np
-
-    x = np.log(r_h * r_h / (r_c * r_c))
-    B2 = r_c * r_h * r_h * (1.0 - 0.75 * r_c * x) / (3.0 * r_c * r_c + r_h * r_h)
-    A2 = 3.0 * B2 / (r_h * r_h) + 1.5 * np.log(r_h)
-    return A2, B2
+    return _hole(r_c, r_h, np.log)
 
 
 def T_bottom_vec(r_c, r_h):
@@ -270,8 +283,7 @@ def T_bottom_vec(r_c, r_h):
     """
     import numpy as np
 
-    x = np.log(r_h * r_h / (r_c * r_c))
-    return 1.5 * (r_h * r_h - r_c * r_c - r_c * r_h * r_h * x) / (3.0 * r_c * r_c + r_h * r_h)
+    return _T_bottom(r_c, r_h, np.log)
 
 
 def mu_c_vec(r_c, r_h):
@@ -303,9 +315,9 @@ def T_ext_vec(r_c, r_h, r_m=1.2):
     -------
     ndarray
     """
-    A3, B3 = region3_coeffs(r_h, hole_radius_vec(r_c, r_h))
-    R_m = A3 * r_m + B3 / r_m
-    return 0.5 * (r_m / R_m) * (3.0 * A3 - B3 / (r_m * r_m) - 3.0)
+    import numpy as np
+
+    return _T_ext(r_c, r_h, r_m, np.log)
 
 
 def min_fold_slope_vec(r_c, r_h):
@@ -322,13 +334,10 @@ def min_fold_slope_vec(r_c, r_h):
     """
     import numpy as np
 
-    A2, B2 = _region2_coeffs_vec(r_c, r_h)
-
-    def l1(r):
-        return -A2 + B2 / (r * r) + 1.5 * np.log(r) + 1.5
-
-    m = np.minimum(l1(r_c), l1(r_h))
+    A2, B2 = _region2(r_c, r_h, np.log)
+    m = np.minimum(_fold_slope(A2, B2, r_c, np.log), _fold_slope(A2, B2, r_h, np.log))
     with np.errstate(invalid="ignore"):
         rs = np.sqrt(np.where(B2 > 0, 4.0 * B2 / 3.0, np.nan))
         inside = (B2 > 0) & (r_c < rs) & (rs < r_h)
-        return np.where(inside, np.minimum(m, l1(np.where(inside, rs, r_c))), m)
+        at_rs = _fold_slope(A2, B2, np.where(inside, rs, r_c), np.log)
+        return np.where(inside, np.minimum(m, at_rs), m)
