@@ -16,9 +16,10 @@ def context():
 
 def materials_payload() -> bytes | None:
     """The materials registered in this process that a worker would not find by itself
-    (:func:`ctrt_sim.model.catalog.session_materials`), pickled for the workers: by
-    value where their module cannot be imported there (a class typed in a notebook or
-    an interactive session: ``cloudpickle``), else by reference; None if there are none.
+    (:func:`ctrt_sim.model.catalog.session_materials`), pickled for the workers: each
+    by value where its module cannot be imported there (a class typed in a notebook or
+    an interactive session: ``cloudpickle``), else by reference, with the reasons of any
+    that cannot be pickled; None if there are none.
 
     Returns
     -------
@@ -29,24 +30,36 @@ def materials_payload() -> bytes | None:
     classes = session_materials()
     if not classes:
         return None
+    import pickle
+
     import cloudpickle
 
-    return cloudpickle.dumps(classes)
+    sent, why = [], []
+    for cls in classes:
+        try:
+            sent.append(cloudpickle.dumps(cls))
+        except Exception as e:  # a user's class: whatever fails, said where it is missed
+            why.append(f"{cls.name} cannot be sent: {type(e).__name__}: {e}")
+    return pickle.dumps((sent, why))
 
 
 def adopt_materials(payload: bytes | None) -> None:
-    """Register the materials of :func:`materials_payload` in this process (a worker). If
-    they cannot be loaded here, the reason is kept: an unknown material then says so."""
+    """Register the materials of :func:`materials_payload` in this process (a worker). The
+    reasons of those that could not be sent or loaded are kept: an unknown material then
+    says so."""
     if payload is None:
         return
     import pickle
 
     from .model import catalog
 
-    try:
-        catalog.adopt(pickle.loads(payload))
-    except Exception as e:  # a user's class: whatever fails, kept for the message
-        catalog.HANDOVER_ERROR = f"{type(e).__name__}: {e}"
+    sent, why = pickle.loads(payload)
+    for one in sent:
+        try:
+            catalog.adopt([pickle.loads(one)])
+        except Exception as e:  # a user's class: whatever fails, said where it is missed
+            why.append(f"{type(e).__name__}: {e}")
+    catalog.HANDOVER_ERROR = "; ".join(why)
 
 
 def with_materials(materials: bytes | None, fn, *args):

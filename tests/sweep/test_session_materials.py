@@ -121,13 +121,26 @@ def test_a_class_defined_again_replaces_the_old_one(yeoh):
         cs.register_material(other)
 
 
-def test_a_worker_that_cannot_load_them_says_so(monkeypatch):
-    from ctrt_sim._pool import adopt_materials
+def test_a_worker_that_cannot_load_them_says_so(yeoh, monkeypatch):
+    """A class that cannot be pickled (it holds a lock) does not stop the others; a worker
+    (this process with only the shipped materials) names it and why."""
+    import threading
 
+    from ctrt_sim._pool import adopt_materials, materials_payload
+
+    locked = type(
+        "Locked",
+        (yeoh,),
+        {"__module__": "a_notebook_cell", "name": "locked", "guard": threading.Lock()},
+    )
+    cs.register_material(locked)
+    payload = materials_payload()
+    monkeypatch.setattr(catalog, "MATERIALS", {c.name: c for c in catalog.SHIPPED})
     monkeypatch.setattr(catalog, "HANDOVER_ERROR", "")
-    adopt_materials(b"not a pickle")
-    with pytest.raises(cs.InputError, match="could not load the materials registered"):
-        cs.get_material("yeoh-session")
+    adopt_materials(payload)
+    assert catalog.MATERIALS["yeoh-session"].__name__ == "Yeoh"  # the other one came
+    with pytest.raises(cs.InputError, match="locked cannot be sent: TypeError: cannot pickle"):
+        cs.get_material("locked")
 
 
 @pytest.mark.slow
