@@ -266,7 +266,7 @@ def fig17_data(tensions=TENSIONS, mus=FIG17_MU, r_m=R_M, material="neo-hookean")
 
 
 def materials_rh_data(tensions=(0.0, 0.10), r_m=R_M):
-    """Extra: ``R_h(r_c)`` for the four materials, one panel per ``T_ext``.
+    """Extra: ``R_h(r_c)`` for every shipped material, one panel per ``T_ext``.
 
     Parameters
     ----------
@@ -290,7 +290,7 @@ def materials_rh_data(tensions=(0.0, 0.10), r_m=R_M):
 
 
 def materials_mu_data(r_cs=(0.5, 0.3), r_m=R_M):
-    """Extra: ``mu_c(r_h)`` for the four materials, one panel per ``r_c``.
+    """Extra: ``mu_c(r_h)`` for every shipped material, one panel per ``r_c``.
 
     Parameters
     ----------
@@ -336,8 +336,9 @@ def release_lines(material, mus=RELEASE_MU, r_m=R_M, n=RELEASE_N):
 
 
 def materials_release_data(mus=RELEASE_MU, r_m=R_M, n=RELEASE_N):
-    """Extra: release tension ``T_release(r_c)`` (``mu_c = mu_s``) for the four
-    materials and the largest tension a fold carries, ``T_max(r_c)``.
+    """Extra: release tension ``T_release(r_c)`` (``mu_c = mu_s``) for every shipped
+    material (:func:`release_lines`) and the largest tension a fold carries,
+    ``T_max(r_c)``.
 
     Parameters
     ----------
@@ -363,7 +364,7 @@ def materials_release_data(mus=RELEASE_MU, r_m=R_M, n=RELEASE_N):
 
 
 def materials_profile_data(r_cs=(0.5, 0.3), T_ext=0.10, r_m=R_M):
-    """Extra: ``R(r)`` for the four materials (like Figs. 13/14 (b)).
+    """Extra: ``R(r)`` for every shipped material (like Figs. 13/14 (b)).
 
     Parameters
     ----------
