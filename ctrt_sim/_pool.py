@@ -1,6 +1,6 @@
 """The local process pools of the map, the sweep and the figures: one start method,
 one worker initializer (which also registers the session's own materials), one way to
-stop the workers at once."""
+stop the workers at once, and this process's own work while a pool starts."""
 
 from __future__ import annotations
 
@@ -115,3 +115,29 @@ def close(pool, now: bool = False) -> None:
     if now:
         terminate(pool)
     pool.shutdown(wait=True, cancel_futures=True)
+
+
+class Meanwhile:
+    """``fn()`` on a thread from now until :meth:`join`, which raises what it raised (no
+    thread without ``fn``): work of this process while a pool starts (its first
+    submissions wait for the server to fork the workers)."""
+
+    def __init__(self, fn):
+        import threading
+
+        self.error = None
+        self.thread = None if fn is None else threading.Thread(target=self._run, args=(fn,))
+        if self.thread is not None:
+            self.thread.start()
+
+    def _run(self, fn):
+        try:
+            fn()
+        except BaseException as e:  # handed to the caller by join()
+            self.error = e
+
+    def join(self):
+        if self.thread is not None:
+            self.thread.join()
+        if self.error is not None:
+            raise self.error

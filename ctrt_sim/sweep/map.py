@@ -210,13 +210,14 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
     exactly.
 
     The pool's processes are forks of a server that imports the solvers once
-    (``forkserver``, where there is one): ``before()`` is called while it does, then
-    ``during()`` once the tasks are handed out, then each material's rows are joined as
-    its last task comes in. Ctrl-C (or SIGTERM) stops the pool."""
+    (``forkserver``, where there is one): ``before()`` runs on a thread while it does and
+    the tasks are handed out (the first submissions wait for the workers), then
+    ``during()`` (its error, if any, is raised first), then each material's rows are
+    joined as its last task comes in. Ctrl-C (or SIGTERM) stops the pool."""
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    from .._pool import array_worker_init, close, context, materials_payload
+    from .._pool import Meanwhile, array_worker_init, close, context, materials_payload
 
     chunks = local_chunks(spec, workers)
     ctx = context()
@@ -225,8 +226,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
 
         ctx.set_forkserver_preload(["__main__", __name__])  # (if it is not running yet)
         forkserver.ensure_running()  # it imports them while this process goes on
-    if before is not None:
-        before()
+    meanwhile = Meanwhile(before)  # ... and so does before(), while the pool starts
     want: dict[int, list] = {i: [] for i in range(len(spec.materials))}
     futs: dict[int, list] = {i: [] for i in want}
     pool = ProcessPoolExecutor(
@@ -240,6 +240,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None) -> di
         for i, cols in chunks:  # in this order the pool takes them
             want[i].append(cols)
             futs[i].append(pool.submit(_columns, *spec.materials[i], cols, spec))
+        meanwhile.join()
         if during is not None:
             during()
         last = {i: k for k, (i, _) in enumerate(chunks)}  # each material's last task
@@ -418,9 +419,9 @@ def compute_map(
         The task run for a chunk on the cluster, ``solve(model, params, cols, spec)``
         (default: the map's own; another one is for tests).
     meanwhile : callable, optional
-        Called once, with no arguments, while a local pool starts (work of this process
-        that does not need the map, such as importing what plots it); not called
-        otherwise.
+        Called once, with no arguments, on a thread of this process while a local pool
+        starts (work that does not need the map, such as importing what plots it; what it
+        raises is raised here); not called otherwise.
 
     Returns
     -------

@@ -164,6 +164,25 @@ def test_the_map_on_two_workers_equals_the_serial_map(monkeypatch):
                 assert np.array_equal(v, w, equal_nan=True), k  # the same numbers exactly
 
 
+def test_what_fails_meanwhile_is_raised_once_the_pool_has_started(monkeypatch):
+    """The work done while the pool starts (on a thread: the first submissions wait for
+    the workers) is not lost when it fails: its error comes out, and no worker is left."""
+    import multiprocessing
+
+    import ctrt_sim.sweep.map as mapmod
+    from ctrt_sim.sweep.map import MapSpec
+
+    spec = MapSpec((0.3, 0.4), (0.6, 0.9), materials=(("hookean", {}),))
+    monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)
+
+    def fails():
+        raise OSError("no matplotlib here")
+
+    with pytest.raises(OSError, match="no matplotlib here"):
+        compute_map(spec, workers=2, meanwhile=fails)
+    assert not [p for p in multiprocessing.active_children() if "Process" in type(p).__name__]
+
+
 @pytest.mark.parametrize(
     "n, n_mu, workers", [(100, 100, 2), (300, 300, 2), (23, 5, 7), (1000, 1000, 2)]
 )
