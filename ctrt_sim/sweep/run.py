@@ -224,7 +224,12 @@ def _run_files(sweep, out, res, table, pl, executor, workers, client, plots, run
         if mine:  # nothing of an earlier run survives to look like this one's
             (out / name).unlink(missing_ok=True)
     if sweep.keys:
+        from .._pool import Meanwhile
+        from .map_plot import prepare  # matplotlib, imported while the points run
+
+        ahead = Meanwhile(prepare if plots else None)
         _run_grid(sweep, res, table, pl, executor, workers, client, run)
+        ahead.join()
         if plots:
             from .plot import plot_sweep  # matplotlib only when plotting
 
