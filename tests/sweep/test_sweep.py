@@ -316,7 +316,13 @@ def test_workers_that_keep_dying_with_no_point_running_end_the_sweep(tmp_path, m
     from ctrt_sim.sweep import executors
 
     calls = []
-    monkeypatch.setattr(executors, "_start", lambda *a: calls.append(1) and False)
+
+    def broken_at_once(*args):  # every submission finds the pool broken
+        calls.append(1)
+        assert len(calls) < 50, "no bound: new pools without end"
+        return False
+
+    monkeypatch.setattr(executors, "_start", broken_at_once)
     with pytest.raises(WorkerDiedError, match="died 4 times in a row with no point running"):
         executors.run_local([("a", {}, "a")], 1, run_point, lambda k, r: None)
     assert len(calls) == executors.IDLE_BREAKS + 1  # bounded: no endless new pools
