@@ -166,21 +166,30 @@ def test_the_map_on_two_workers_equals_the_serial_map(monkeypatch):
 
 def test_what_fails_meanwhile_is_raised_once_the_pool_has_started(monkeypatch):
     """The work done while the pool starts (on a thread: the first submissions wait for
-    the workers) is not lost when it fails: its error comes out, and no worker is left."""
-    import multiprocessing
-
+    the workers) is not lost when it fails: its error comes out, and the pool's workers
+    are stopped at once (they are the fork server's children, not this process's)."""
+    import ctrt_sim._pool as pools
     import ctrt_sim.sweep.map as mapmod
     from ctrt_sim.sweep.map import MapSpec
 
+    close = pools.close
     spec = MapSpec((0.3, 0.4), (0.6, 0.9), materials=(("hookean", {}),))
     monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)
+    closed = []
+
+    def watched(pool, now=False):
+        closed.append(now)
+        close(pool, now)
+        assert all(not p.is_alive() for p in (pool._processes or {}).values())
+
+    monkeypatch.setattr(pools, "close", watched)
 
     def fails():
         raise OSError("no matplotlib here")
 
     with pytest.raises(OSError, match="no matplotlib here"):
         compute_map(spec, workers=2, meanwhile=fails)
-    assert not [p for p in multiprocessing.active_children() if "Process" in type(p).__name__]
+    assert closed == [True]  # the tasks abandoned: the workers stopped, not awaited
 
 
 @pytest.mark.parametrize(
