@@ -386,8 +386,28 @@ def plot_map(res: MapResult, path: Path) -> None:
     -------
     None
     """
+    Path(path).write_bytes(map_png(res))
+
+
+def map_png(res: MapResult) -> bytes:
+    """The bytes of the ``.png`` that :func:`plot_map` writes (drawn in memory, to be
+    written once its map.csv is).
+
+    Parameters
+    ----------
+    res : MapResult
+        The computed map.
+
+    Returns
+    -------
+    bytes
+    """
+    import io
+
+    buf = io.BytesIO()
     # one draw (the layout is fixed); zlib's fastest level: a third less time, 4 % more bytes
-    map_figure(res, DPI).savefig(path, dpi=DPI, pil_kwargs={"compress_level": 1})
+    map_figure(res, DPI).savefig(buf, format="png", dpi=DPI, pil_kwargs={"compress_level": 1})
+    return buf.getvalue()
 
 
 def prepare() -> None:

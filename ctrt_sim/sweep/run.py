@@ -238,18 +238,26 @@ def _run_files(sweep, out, res, table, pl, executor, workers, client, plots, run
             res.written.append(atomic_write(out / SWEEP_PNG, lambda p: plot_sweep(sweep, rows, p)))
     if sweep.map is not None:
         from .map import compute_map, write_map_csv
-        from .map_plot import plot_map, prepare
+        from .map_plot import map_png, prepare
 
         res.stage = "map"
         # locally the map shares its r_c columns among processes, like the grid's points;
-        # on Dask its chunks of columns go to the cluster's workers
+        # on Dask its chunks of columns go to the cluster's workers. map.png is drawn here
+        # once the cells are solved, while a local pool formats map.csv; both written after
         local = workers or os.cpu_count() or 1
         on_dask = client if executor == "dask" else None
-        m = compute_map(sweep.map, workers=local, client=on_dask, meanwhile=prepare)
+        png = []
+        m = compute_map(
+            sweep.map,
+            workers=local,
+            client=on_dask,
+            meanwhile=prepare,
+            then=lambda m: png.append(map_png(m)),
+        )
         res.map_seconds = dict(m.seconds)
         res.map_wall_s, res.map_workers, res.map_executor = m.wall_s, m.workers, m.executor
         res.written.append(atomic_write(out / MAP_CSV, lambda p: write_map_csv(m, p)))
-        res.written.append(atomic_write(out / MAP_PNG, lambda p: plot_map(m, p)))
+        res.written.append(atomic_write(out / MAP_PNG, lambda p: p.write_bytes(png[0])))
     res.stage = "done"
 
 

@@ -12,7 +12,7 @@ from conftest import SCENARIOS
 from ctrt_sim import equilibrium, release_tension
 from ctrt_sim.cli import main as cli_main
 from ctrt_sim.model.batch import rim_radius_batch
-from ctrt_sim.sweep import load_sweep
+from ctrt_sim.sweep import load_sweep, map_cells, map_pool
 from ctrt_sim.sweep.map import compute_map, release_map
 
 
@@ -67,12 +67,11 @@ def test_map_outcomes_of_every_material():
 
 
 def test_map_survives_a_failing_batch_solver(monkeypatch):
-    import ctrt_sim.sweep.map as mapmod
     from ctrt_sim.errors import SolverError
 
     rc, mu = np.linspace(0.26, 0.5, 6), np.array([0.5, 0.9, 1.2])
     ref = release_map(rc, mu, material="gent")
-    real = mapmod.release_tension_batch
+    real = map_cells.release_tension_batch
     calls = []
 
     def flaky(r_c, mu_s, **kw):
@@ -81,7 +80,7 @@ def test_map_survives_a_failing_batch_solver(monkeypatch):
             raise SolverError("batch integrator: step size underflow")
         return real(r_c, mu_s, **kw)
 
-    monkeypatch.setattr(mapmod, "release_tension_batch", flaky)
+    monkeypatch.setattr(map_cells, "release_tension_batch", flaky)
     got = release_map(rc, mu, material="gent")
     assert len(calls) > 3 and 1 in calls  # split, and single points went to the scalar solver
     assert (got["outcome"] == ref["outcome"]).all()
@@ -150,7 +149,7 @@ def test_the_map_on_two_workers_equals_the_serial_map(monkeypatch):
     )
     serial = compute_map(spec)
     monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)  # small map, pool anyway
-    monkeypatch.setattr(mapmod, "LOCAL_CHUNK_POINTS", 12)  # and several blocks a material
+    monkeypatch.setattr(map_pool, "LOCAL_CHUNK_POINTS", 12)  # and several blocks a material
     calls = []
     par = compute_map(spec, workers=2, meanwhile=lambda: calls.append(1))
     assert par.workers == 2 and serial.workers == 1 and par.wall_s > 0 and calls == [1]
@@ -190,6 +189,61 @@ def test_what_fails_meanwhile_is_raised_once_the_pool_has_started(monkeypatch):
     with pytest.raises(OSError, match="no matplotlib here"):
         compute_map(spec, workers=2, meanwhile=fails)
     assert closed == [True]  # the tasks abandoned: the workers stopped, not awaited
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_then_sees_every_cell_solved_while_the_pool_formats_the_rows(monkeypatch, workers):
+    """``then`` runs once, here, with the whole map (data and marks; on a pool its
+    map.csv rows are not in yet: the pool formats them meanwhile), and the rows come in
+    after it: the same rows as the serial map's."""
+    import ctrt_sim.sweep.map as mapmod
+    from ctrt_sim.sweep.map import MapSpec
+    from ctrt_sim.sweep.map_csv import map_csv_text
+
+    spec = MapSpec(
+        tuple(np.linspace(0.15, 0.6, 7)),
+        tuple(np.linspace(0.3, 1.2, 4)),
+        materials=(("hookean", {}), ("neo-hookean", {})),
+        mark=(0.4, 0.6),
+    )
+    serial = compute_map(spec)
+    monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)
+    monkeypatch.setattr(map_pool, "LOCAL_CHUNK_POINTS", 8)
+    seen = []
+
+    def then(m):
+        seen.append((list(m.labels), dict(m.csv_rows), m.marks == serial.marks))
+        for label in serial.labels:
+            assert set(np.unique(m.data[label]["outcome"])) <= set(mapmod.OUTCOMES)
+
+    res = compute_map(spec, workers=workers, then=then)
+    assert seen == [(serial.labels, {}, True)]
+    assert set(res.csv_rows) == (set(serial.labels) if workers == 2 else set())
+    assert map_csv_text(res) == map_csv_text(serial)
+
+
+def test_what_fails_in_then_is_raised_and_stops_the_pool_at_once(monkeypatch):
+    import ctrt_sim._pool as pools
+    import ctrt_sim.sweep.map as mapmod
+    from ctrt_sim.sweep.map import MapSpec
+
+    close = pools.close
+    spec = MapSpec((0.3, 0.4), (0.6, 0.9), materials=(("hookean", {}),))
+    monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)
+    closed = []
+
+    def watched(pool, now=False):
+        closed.append(now)
+        close(pool, now)
+
+    monkeypatch.setattr(pools, "close", watched)
+
+    def fails(m):
+        raise MemoryError("no room to draw")
+
+    with pytest.raises(MemoryError, match="no room to draw"):
+        compute_map(spec, workers=2, then=fails)
+    assert closed == [True]
 
 
 @pytest.mark.parametrize(
