@@ -163,16 +163,15 @@ def test_the_map_on_two_workers_equals_the_serial_map(monkeypatch):
                 assert np.array_equal(v, w, equal_nan=True), k  # the same numbers exactly
 
 
-def test_what_fails_meanwhile_is_raised_once_the_pool_has_started(monkeypatch):
-    """The work done while the pool starts (on a thread: the first submissions wait for
-    the workers) is not lost when it fails: its error comes out, and the pool's workers
-    are stopped at once (they are the fork server's children, not this process's)."""
+@pytest.fixture
+def watched_pool(monkeypatch):
+    """A two-point map that goes to a pool, and the ``now`` of each close of its pool
+    (which also checks that the workers are stopped when it returns)."""
     import ctrt_sim._pool as pools
     import ctrt_sim.sweep.map as mapmod
     from ctrt_sim.sweep.map import MapSpec
 
     close = pools.close
-    spec = MapSpec((0.3, 0.4), (0.6, 0.9), materials=(("hookean", {}),))
     monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)
     closed = []
 
@@ -182,6 +181,14 @@ def test_what_fails_meanwhile_is_raised_once_the_pool_has_started(monkeypatch):
         assert all(not p.is_alive() for p in (pool._processes or {}).values())
 
     monkeypatch.setattr(pools, "close", watched)
+    return MapSpec((0.3, 0.4), (0.6, 0.9), materials=(("hookean", {}),)), closed
+
+
+def test_what_fails_meanwhile_is_raised_once_the_pool_has_started(watched_pool):
+    """The work done while the pool starts (on a thread: the first submissions wait for
+    the workers) is not lost when it fails: its error comes out, and the pool's workers
+    are stopped at once (they are the fork server's children, not this process's)."""
+    spec, closed = watched_pool
 
     def fails():
         raise OSError("no matplotlib here")
@@ -222,21 +229,10 @@ def test_then_sees_every_cell_solved_while_the_pool_formats_the_rows(monkeypatch
     assert map_csv_text(res) == map_csv_text(serial)
 
 
-def test_what_fails_in_then_is_raised_and_stops_the_pool_at_once(monkeypatch):
-    import ctrt_sim._pool as pools
-    import ctrt_sim.sweep.map as mapmod
-    from ctrt_sim.sweep.map import MapSpec
-
-    close = pools.close
-    spec = MapSpec((0.3, 0.4), (0.6, 0.9), materials=(("hookean", {}),))
-    monkeypatch.setattr(mapmod, "PARALLEL_MIN_POINTS", 0)
-    closed = []
-
-    def watched(pool, now=False):
-        closed.append(now)
-        close(pool, now)
-
-    monkeypatch.setattr(pools, "close", watched)
+def test_what_fails_in_then_is_raised_and_stops_the_pool_at_once(watched_pool):
+    """An error of ``then`` (drawing the map while the pool formats its rows) comes out,
+    and the formatting is abandoned: the workers stopped at once."""
+    spec, closed = watched_pool
 
     def fails(m):
         raise MemoryError("no room to draw")
