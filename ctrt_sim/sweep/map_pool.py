@@ -103,19 +103,20 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None, solve
             k = solving[fut]
             parts[k] = fut.result()
             rows[k] = pool.submit(_csv_row_texts, labels[chunks[k][0]], parts[k][0])
-        out = {}
-        for i in range(len(spec.materials)):
-            mine = [k for k, (m, _) in enumerate(chunks) if m == i]
-            cols = [chunks[k][1] for k in mine]
-            data = _join_data(spec, i, [parts[k][0] for k in mine], cols)
-            out[i] = (data, sum(parts[k][1] for k in mine))
+        mine = {i: [k for k, (m, _) in enumerate(chunks) if m == i] for i in range(len(labels))}
+        cols = {i: [chunks[k][1] for k in ks] for i, ks in mine.items()}
+        out = {
+            i: (
+                _join_data(spec, i, [parts[k][0] for k in ks], cols[i]),
+                sum(parts[k][1] for k in ks),
+            )
+            for i, ks in mine.items()
+        }
         del parts
         if solved is not None:
             solved(out)
         for i, (data, seconds) in out.items():
-            mine = [k for k, (m, _) in enumerate(chunks) if m == i]
-            text = _join_rows([rows[k].result() for k in mine], [chunks[k][1] for k in mine])
-            out[i] = (data, seconds, text)
+            out[i] = (data, seconds, _join_rows([rows[k].result() for k in mine[i]], cols[i]))
         done = True
     except BrokenProcessPool:
         raise WorkerDiedError(
