@@ -101,9 +101,18 @@ def array_worker_init(materials: bytes | None = None) -> None:
 
 
 def terminate(pool) -> None:
-    """Stop a ``ProcessPoolExecutor``'s worker processes now, not after their tasks."""
+    """Stop a ``ProcessPoolExecutor``'s worker processes now, not after their tasks.
+
+    This process's end for writing results is closed too (only the workers write there):
+    a worker stopped while it sends a large result (a map block's rows, megabytes) leaves
+    half a message in the pipe, and the pool's thread reading it would wait for the rest
+    for ever, the pipe being held open here; closed, the pipe ends once the workers are
+    gone, the pool ends broken, and shutting it down returns."""
     for proc in list((getattr(pool, "_processes", None) or {}).values()):
         proc.terminate()
+    writer = getattr(getattr(pool, "_result_queue", None), "_writer", None)
+    if writer is not None:
+        writer.close()
 
 
 def close(pool, now: bool = False) -> None:
