@@ -1,8 +1,16 @@
 import pathlib
+import signal
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def sigint_as_at_a_terminal():
+    """``preexec_fn`` of a command a test sends Ctrl-C (SIGINT) to: SIGINT takes its default
+    action in it, as at a terminal, also when the suite runs in the background (a shell
+    starts a background job with SIGINT ignored, and Python keeps an inherited ignore)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 SCENARIOS = ROOT / "scenarios"
 
 

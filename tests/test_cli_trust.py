@@ -11,7 +11,7 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT, base_scene
+from conftest import ROOT, base_scene, sigint_as_at_a_terminal
 from test_cli import toml
 
 ENV = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -48,6 +48,7 @@ def start(*args, cwd, text=True):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=text,
+        preexec_fn=sigint_as_at_a_terminal,
     )
 
 
@@ -147,7 +148,7 @@ def test_an_interrupt_while_the_gif_is_drawn_keeps_only_complete_files(tmp_path,
     # an earlier complete run of the same scene left a GIF and a plot in the folder
     assert ctrt("run", "classic_quarter", "--plot", "--out", out, cwd=tmp_path).returncode == 0
     code, so, se = _interrupt_while(tmp_path, out, ".release.part-*", sig, "--plot")
-    assert code == 130 and "Traceback" not in se
+    assert code == 130 and "Traceback" not in se, (code, se)
     assert se.strip().splitlines() == [
         "ctrt-sim: interrupted: kept summary.json, timeseries.csv; release.gif, timeline.png "
         f"were not written; removed release.gif, timeline.png (left by an earlier run of "

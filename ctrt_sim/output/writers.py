@@ -55,8 +55,8 @@ def atomic_write(path, write) -> Path:
             prefix=f".{path.stem}.part-", suffix=path.suffix, dir=path.parent
         )
         os.close(fd)
-        _let_interrupts(held, pending)  # (one that came meanwhile is raised here)
-        held = None
+        held, back = None, held
+        _let_interrupts(back, pending)  # (one that came meanwhile is raised here, once)
         write(Path(tmp))
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
@@ -80,11 +80,13 @@ def _defer_interrupts(pending: list):
 
     if threading.current_thread() is not threading.main_thread():
         return None
-    old = {}
+    old = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    if None in old.values():  # a handler set outside Python: it could not be put back
+        return None
     try:
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            old[sig] = signal.signal(sig, lambda signum, frame: pending.append(signum))
-    except BaseException:  # one came before both were held: as it was
+        for sig in old:
+            signal.signal(sig, lambda signum, frame: pending.append(signum))
+    except BaseException:  # one came before both were held: both as they were
         _let_interrupts(old, [])
         raise
     return old

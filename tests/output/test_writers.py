@@ -58,6 +58,52 @@ def test_an_interrupt_as_the_temporary_is_made_or_written_leaves_nothing(
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+def test_an_interrupt_held_while_the_temporary_is_made_is_raised_once(
+    tmp_path, monkeypatch, interrupt_on_sigint
+):
+    real, raised = tempfile.mkstemp, []
+
+    def mkstemp_then_signal(*a, **k):
+        made = real(*a, **k)
+        os.kill(os.getpid(), signal.SIGINT)
+        return made
+
+    def handler(signum, frame):
+        raised.append(signum)
+        raise Interrupted
+
+    signal.signal(signal.SIGINT, handler)
+    monkeypatch.setattr(writers.tempfile, "mkstemp", mkstemp_then_signal)
+    with pytest.raises(Interrupted) as e:
+        atomic_write(tmp_path / "a.txt", lambda p: None)
+    assert raised == [signal.SIGINT] and e.value.__context__ is None
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+def test_an_interrupt_as_the_handlers_are_swapped_leaves_both_as_they_were(
+    tmp_path, monkeypatch, interrupt_on_sigint
+):
+    """The interrupt lands just after SIGINT's handler was swapped, before SIGTERM's: it
+    is raised, and neither handler stays swapped (a lost Ctrl-C afterwards)."""
+    real = signal.signal
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+
+    def swap_then_interrupt(sig, handler):
+        old = real(sig, handler)
+        if sig == signal.SIGINT and getattr(handler, "__name__", "") == "<lambda>":
+            raise Interrupted  # as the handler in place a moment before would have
+        return old
+
+    monkeypatch.setattr(signal, "signal", swap_then_interrupt)
+    with pytest.raises(Interrupted):
+        atomic_write(tmp_path / "a.txt", lambda p: p.write_text("x"))
+    monkeypatch.undo()
+    assert {s: signal.getsignal(s) for s in before} == before
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_written_file_is_whole_and_the_temporary_gone(tmp_path):
     p = atomic_write(tmp_path / "b.csv", lambda q: q.write_text("x,y\n"))
     assert p.read_text() == "x,y\n" and [f.name for f in tmp_path.iterdir()] == ["b.csv"]

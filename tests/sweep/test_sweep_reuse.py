@@ -14,7 +14,7 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT
+from conftest import ROOT, sigint_as_at_a_terminal
 
 from ctrt_sim.sweep import reuse
 
@@ -218,6 +218,7 @@ def test_an_interrupted_sweep_keeps_whole_rows_and_resumes(tmp_path, sig):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=sigint_as_at_a_terminal,
     )
     path = out / "sweep.csv"
     t0 = time.monotonic()
