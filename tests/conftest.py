@@ -11,6 +11,8 @@ def sigint_as_at_a_terminal():
     action in it, as at a terminal, also when the suite runs in the background (a shell
     starts a background job with SIGINT ignored, and Python keeps an inherited ignore)."""
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 SCENARIOS = ROOT / "scenarios"
 
 
