@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 SCENE ?= scenarios/classic_quarter.toml
 
 .PHONY: demo test lint docs bench figures showcase showcase-figures showcase-map showcase-gif \
-	showcase-bench clean
+	showcase-bench clean bytecode
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -24,7 +24,14 @@ $(VENV)/.installed-docs: $(VENV)/.installed pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[docs]'
 	touch $@
 
-demo: $(VENV)/.installed
+# The package's bytecode, compiled ahead (only what changed): an editable install has none,
+# and where Python is told not to write it (PYTHONDONTWRITEBYTECODE, as on some CI
+# machines) every process, and every worker of a pool, would compile the package again
+# (measured: 0.1-0.2 s a process; `ctrt-sim figures` 8 % faster).
+bytecode: $(VENV)/.installed
+	$(BIN)/python -m compileall -q ctrt_sim
+
+demo: $(VENV)/.installed bytecode
 	$(BIN)/ctrt-sim run $(SCENE) --out outputs/demo
 
 lint: $(VENV)/.installed-test
@@ -32,7 +39,7 @@ lint: $(VENV)/.installed-test
 	$(BIN)/ruff format --check ctrt_sim tests
 
 # on every core (pytest-xdist), a test module to a worker: its fixtures are made once
-test: $(VENV)/.installed-test lint
+test: $(VENV)/.installed-test lint bytecode
 	$(BIN)/python -m pytest -q -n auto --dist loadscope
 
 # The documentation site into docs/_build/html: offline, warnings as errors, nitpicky
@@ -42,10 +49,10 @@ docs: $(VENV)/.installed-docs
 	$(BIN)/python -m sphinx -b html -W --keep-going -n -q docs docs/_build/html
 	@echo "docs: open docs/_build/html/index.html"
 
-bench: $(VENV)/.installed
+bench: $(VENV)/.installed bytecode
 	$(BIN)/ctrt-sim bench --out outputs/bench
 
-figures: $(VENV)/.installed
+figures: $(VENV)/.installed bytecode
 	$(BIN)/ctrt-sim figures --out outputs/figures
 
 # The README's pictures in outputs/showcase/, regenerated from the current code. Each part
@@ -56,7 +63,7 @@ SHOWTMP := outputs/.showcase-tmp
 showcase: showcase-figures showcase-map showcase-gif showcase-bench
 	rm -rf $(SHOWTMP)
 
-showcase-figures: $(VENV)/.installed
+showcase-figures: $(VENV)/.installed bytecode
 	rm -rf $(SHOWTMP)/figures
 	$(BIN)/ctrt-sim figures --out $(SHOWTMP)/figures
 	mkdir -p $(SHOWCASE)
@@ -64,13 +71,13 @@ showcase-figures: $(VENV)/.installed
 	cp $(SHOWTMP)/figures/extra_timeline_classic_quarter.png \
 		$(SHOWCASE)/extra_timeline_classic_quarter.png
 
-showcase-map: $(VENV)/.installed
+showcase-map: $(VENV)/.installed bytecode
 	rm -rf $(SHOWTMP)/map
 	$(BIN)/ctrt-sim sweep scenarios/will_it_work_sweep.toml --out $(SHOWTMP)/map
 	mkdir -p $(SHOWCASE)
 	cp $(SHOWTMP)/map/map.png $(SHOWCASE)/will_it_work_map.png
 
-showcase-gif: $(VENV)/.installed
+showcase-gif: $(VENV)/.installed bytecode
 	rm -rf $(SHOWTMP)/run
 	$(BIN)/ctrt-sim run scenarios/classic_quarter.toml --out $(SHOWTMP)/run
 	mkdir -p $(SHOWCASE)
@@ -78,7 +85,7 @@ showcase-gif: $(VENV)/.installed
 
 # The full bench (about 3 min, the machine otherwise idle): README's Speed numbers come from
 # the same run, in outputs/bench/goals.md and the CSV tables.
-showcase-bench: $(VENV)/.installed
+showcase-bench: $(VENV)/.installed bytecode
 	$(BIN)/ctrt-sim bench --out outputs/bench
 	mkdir -p $(SHOWCASE)
 	cp outputs/bench/equilibrium.png $(SHOWCASE)/bench_equilibrium.png
