@@ -16,9 +16,10 @@ from .map_csv import _csv_row_texts
 from .map_spec import MapSpec, material_label
 
 # map points per task of a local pool, at the least: a batch solve has a large fixed cost
-# whatever its size (0.2-0.5 s for 10 points as for 10,000), so a small map goes out
-# one material a task; from about this size up, splitting a material costs next to nothing
-LOCAL_CHUNK_POINTS = 30_000
+# whatever its size (0.2-0.5 s for 10 points as for 10,000; a 45,000-point block of a
+# hyperelastic material takes about 1 s), so a small map goes out one material a task and
+# a 300 x 300 map in two blocks a material (three cost some 0.6 s more of solving)
+LOCAL_CHUNK_POINTS = 45_000
 LOCAL_TASKS_PER_WORKER = 8  # ... and at most this many tasks per worker (a huge map)
 
 
@@ -66,8 +67,8 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None, solve
     ``during()`` (its error, if any, is raised first). Each block's map.csv rows are
     formatted by a second task, queued as its cells come in, so that the formatting
     fills the pool once the cells are solved: ``solved(data)`` (``{index: (data,
-    seconds)}``, every cell solved) runs here meanwhile. Ctrl-C (or SIGTERM) stops the
-    pool."""
+    seconds)}``, every cell solved) runs here meanwhile, ahead of the formatting
+    (:func:`_rows_yielding`). Ctrl-C (or SIGTERM) stops the pool."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
@@ -102,7 +103,7 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None, solve
         for fut in as_completed(solving):  # its rows are formatted after the cells left
             k = solving[fut]
             parts[k] = fut.result()
-            rows[k] = pool.submit(_csv_row_texts, labels[chunks[k][0]], parts[k][0])
+            rows[k] = pool.submit(_rows_yielding, labels[chunks[k][0]], parts[k][0])
         mine = {i: [k for k, (m, _) in enumerate(chunks) if m == i] for i in range(len(labels))}
         cols = {i: [chunks[k][1] for k in ks] for i, ks in mine.items()}
         out = {
@@ -126,6 +127,29 @@ def _solve_parallel(spec: MapSpec, workers: int, before=None, during=None, solve
     finally:  # an interrupt, a failed task or a dead worker: the other tasks stop now
         close(pool, now=not done)
     return out
+
+
+NICE = 10  # how far a worker's priority drops once it formats map.csv rows
+
+
+def _rows_yielding(label, d):
+    """:func:`~ctrt_sim.sweep.map_csv._csv_row_texts` as a local pool's task, in a worker
+    that yields the processor to the parent: once every cell is solved the parent draws
+    map.png meanwhile (``solved``), and on a core of its own it is done sooner than on a
+    share of one of three processes on two cores (measured on a 300 x 300 x 4 map on 2
+    workers: the end, from the last cell to the files, 1.8 s against 2.7 s). A worker's
+    priority is lowered once (by :data:`NICE`, where the system has ``os.nice``) and
+    stays so: formatting rows is all it does after, and the pool ends with the map."""
+    import os
+
+    global _niced
+    if not _niced and hasattr(os, "nice"):
+        os.nice(NICE)
+        _niced = True
+    return _csv_row_texts(label, d)
+
+
+_niced = False  # (per process: this worker's priority was lowered)
 
 
 class MapChunkError(CtrtError):

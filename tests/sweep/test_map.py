@@ -229,6 +229,28 @@ def test_then_sees_every_cell_solved_while_the_pool_formats_the_rows(monkeypatch
     assert map_csv_text(res) == map_csv_text(serial)
 
 
+@pytest.mark.skipif(not hasattr(__import__("os"), "nice"), reason="no process priorities")
+def test_a_worker_that_formats_rows_yields_the_processor_to_the_parent():
+    """A pool's worker solves at the parent's priority; once it formats map.csv rows
+    (while the parent draws map.png) its priority is lower, by NICE once, not once a
+    block; the rows are those of the serial formatter."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ctrt_sim._pool import context
+    from ctrt_sim.sweep.map_csv import _csv_row_texts
+
+    d = {k: np.full((2, 3), 0.5) for k in ("r_c", "mu_s", "mu_rest", "T_release")}
+    d["outcome"] = np.full((2, 3), "holds", dtype=object)
+    mine = os.nice(0)
+    with ProcessPoolExecutor(1, mp_context=context()) as pool:
+        before = pool.submit(os.nice, 0).result()
+        rows = [pool.submit(map_pool._rows_yielding, "m", d).result() for _ in range(2)]
+        after = pool.submit(os.nice, 0).result()
+    assert before == mine and after == min(mine + map_pool.NICE, 19)
+    assert rows == [_csv_row_texts("m", d)] * 2
+
+
 def test_what_fails_in_then_is_raised_and_stops_the_pool_at_once(watched_pool):
     """An error of ``then`` (drawing the map while the pool formats its rows) comes out,
     and the formatting is abandoned: the workers stopped at once."""
