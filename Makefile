@@ -83,7 +83,7 @@ showcase-gif: $(VENV)/.installed bytecode
 	mkdir -p $(SHOWCASE)
 	cp $(SHOWTMP)/run/release.gif $(SHOWCASE)/classic_release.gif
 
-# The full bench (about 3 min, the machine otherwise idle): README's Speed numbers come from
+# The full bench (about 10 min, the machine otherwise idle): the docs' Speed numbers come from
 # the same run, in outputs/bench/goals.md and the CSV tables.
 showcase-bench: $(VENV)/.installed bytecode
 	$(BIN)/ctrt-sim bench --out outputs/bench

@@ -140,10 +140,12 @@ def _rows_yielding(label, d):
     workers: the end, from the last cell to the files, 1.8 s against 2.7 s). A worker's
     priority is lowered once (by :data:`NICE`, where the system has ``os.nice``) and
     stays so: formatting rows is all it does after, and the pool ends with the map."""
+    import multiprocessing
     import os
 
     global _niced
-    if not _niced and hasattr(os, "nice"):
+    worker = multiprocessing.parent_process() is not None  # (never the user's own process)
+    if worker and not _niced and hasattr(os, "nice"):
         os.nice(NICE)
         _niced = True
     return _csv_row_texts(label, d)

@@ -233,7 +233,8 @@ def test_then_sees_every_cell_solved_while_the_pool_formats_the_rows(monkeypatch
 def test_a_worker_that_formats_rows_yields_the_processor_to_the_parent():
     """A pool's worker solves at the parent's priority; once it formats map.csv rows
     (while the parent draws map.png) its priority is lower, by NICE once, not once a
-    block; the rows are those of the serial formatter."""
+    block; the rows are those of the serial formatter. Called in the parent itself, it
+    leaves the parent's priority alone."""
     import os
     from concurrent.futures import ProcessPoolExecutor
 
@@ -249,6 +250,7 @@ def test_a_worker_that_formats_rows_yields_the_processor_to_the_parent():
         after = pool.submit(os.nice, 0).result()
     assert before == mine and after == min(mine + map_pool.NICE, 19)
     assert rows == [_csv_row_texts("m", d)] * 2
+    assert map_pool._rows_yielding("m", d) == rows[0] and os.nice(0) == mine  # not here
 
 
 def test_what_fails_in_then_is_raised_and_stops_the_pool_at_once(watched_pool):
