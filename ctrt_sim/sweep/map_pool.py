@@ -15,10 +15,12 @@ from .map_cells import OUTCOMES, _solve_columns
 from .map_csv import _csv_row_texts
 from .map_spec import MapSpec, material_label
 
-# map points per task of a local pool, at the least: a batch solve has a large fixed cost
-# whatever its size (0.2-0.5 s for 10 points as for 10,000; a 45,000-point block of a
-# hyperelastic material takes about 1 s), so a small map goes out one material a task and
-# a 300 x 300 map in two blocks a material (three cost some 0.6 s more of solving)
+# map points per task of a local pool, at the least: a batch solve has a fixed cost
+# whatever its size (0.03-0.2 s for one r_c column, as much as for 50 columns), so a small
+# map goes out one material a task and a 300 x 300 map in two blocks a material. (On one
+# process one, two or three blocks of a 300 x 300 material cost the same, six some 0.3 s
+# more; on two workers, by hand, two blocks against three: 5.9 s against 6.2 s and 6.3 s
+# against 6.6 s, medians of 8 interleaved runs each, within the machine's drift.)
 LOCAL_CHUNK_POINTS = 45_000
 LOCAL_TASKS_PER_WORKER = 8  # ... and at most this many tasks per worker (a huge map)
 
