@@ -37,8 +37,28 @@ class CtrtError(ValueError):
     """
 
     def __init__(self, message: str = "", *, key: str | None = None):
-        super().__init__(message)
+        super().__init__(one_line(message))
         self.key = key
+
+
+def one_line(text) -> str:
+    """``text`` with every character that does not print (a line break, a tab, a
+    terminal escape: a key or value read from a file may hold one) written as its
+    Python escape, so that an error's message stays one line, e.g. ``friction.\\n``.
+
+    Parameters
+    ----------
+    text : str
+        A message, or a part of one.
+
+    Returns
+    -------
+    str
+    """
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class InputError(CtrtError):
@@ -118,4 +138,4 @@ class SceneError(CtrtError):
     ):
         super().__init__(message, key=key)
         self.source = source
-        self.problems = list(problems or [])
+        self.problems = [one_line(p) for p in problems or []]

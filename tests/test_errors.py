@@ -105,3 +105,19 @@ def test_hookean_beyond_validity_is_flagged_not_returned_as_valid():
     assert not e.valid and "not realizable" in e.reason
     with pytest.raises(cs.NoEquilibriumError, match="not realizable"):
         cs.release_tension(0.2, 3.0, material="hookean")
+
+
+@pytest.mark.parametrize("key", ["\n", "a\tb", "\x1b[31mred", "line\u2028sep"])
+def test_a_key_that_does_not_print_is_named_in_one_line(key):
+    """A scene key holding a line break, a tab or a terminal escape is named in the
+    error as its escape: the message (and each problem) stays one line."""
+    from ctrt_sim.errors import SceneError
+
+    d = base_scene()
+    d["friction"][key] = 0.0
+    with pytest.raises(SceneError) as e:
+        scene_from_dict(d)
+    msg = str(e.value)
+    assert msg.isprintable() and "unknown key" in msg
+    assert repr(key)[1:-1] in msg
+    assert all(p.isprintable() for p in e.value.problems)
