@@ -16,7 +16,7 @@ from .map_csv import _csv_row_texts
 from .map_spec import MapSpec, material_label
 
 # map points per task of a local pool, at the least: a batch solve has a fixed cost
-# whatever its size (0.03-0.2 s for one r_c column, as much as for 50 columns), so a small
+# whatever its size (0.03-0.2 s for one r_c column, 0.6-1.4 s for 150 of them), so a small
 # map goes out one material a task and a 300 x 300 map in two blocks a material. (On one
 # process one, two or three blocks of a 300 x 300 material cost the same, six some 0.3 s
 # more; on two workers, by hand, two blocks against three: 5.9 s against 6.2 s and 6.3 s
