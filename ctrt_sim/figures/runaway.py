@@ -115,17 +115,34 @@ def slope_map(model, params, r_c, T, r_m=R_M_DEFAULT, tmax=None):
     """
     mat = get_material(model, **params)
     tmax = _t_max(mat, r_c, r_m) if tmax is None else tmax
+    mu, valid, _ = _map_states(mat, r_c, T, tmax, r_m)
+    return _with_slope(mu, valid, r_c, T, tmax)
+
+
+def _map_states(mat, r_c, T, tmax, r_m, probe=None):
+    """``mu_c`` and the validity flag on the grid ``r_c`` by ``T`` (see :func:`slope_map`),
+    and the flag of the states ``probe = (r_c, T_ext)`` (arrays, or None) solved in the
+    same batch: a batch costs about the same for a few more states."""
     R, TT = np.meshgrid(r_c, T)
     live = TT < tmax[None, :]  # False where T_max is nan
     mu = np.full(R.shape, np.nan)
     valid = np.zeros(R.shape, bool)
-    if live.any():
-        d = equilibrium_batch(R[live], TT[live], material=mat, r_m=r_m, rtol=MAP_RTOL)
-        mu[live] = np.where(d["valid"], d["mu_c"], np.nan)
-        valid[live] = d["valid"]
+    pr, pt = (np.empty(0), np.empty(0)) if probe is None else probe
+    if live.any() or pr.size:
+        rc, t = np.r_[R[live], pr], np.r_[TT[live], pt]
+        d = equilibrium_batch(rc, t, material=mat, r_m=r_m, rtol=MAP_RTOL)
+        n = int(live.sum())
+        mu[live] = np.where(d["valid"][:n], d["mu_c"][:n], np.nan)
+        valid[live] = d["valid"][:n]
+        return mu, valid, d["valid"][n:]
+    return mu, valid, np.zeros(0, bool)
+
+
+def _with_slope(mu, valid, r_c, T, tmax):
+    """The dict of :func:`slope_map` from the grid's ``mu_c`` and validity flag."""
     with np.errstate(invalid="ignore"):
         slope = np.gradient(mu, r_c, axis=1)
-    return dict(T=TT, mu_c=mu, slope=slope, valid=valid, T_max=tmax)
+    return dict(T=np.meshgrid(r_c, T)[1], mu_c=mu, slope=slope, valid=valid, T_max=tmax)
 
 
 def _t_max(mat, r_c, r_m):
@@ -253,7 +270,7 @@ def _bisect(good, lo, hi, steps=BISECT):
     return hi
 
 
-def unrealizable(mat, r_c, tmax, r_m=R_M_DEFAULT):
+def unrealizable(mat, r_c, tmax, r_m=R_M_DEFAULT, near_valid=None):
     """The folds that exist in the model but are not realizable (the validity flag
     False: Hookean, ``R' >= 0`` in the fold), as a region under ``T_max``.
 
@@ -269,6 +286,9 @@ def unrealizable(mat, r_c, tmax, r_m=R_M_DEFAULT):
         The grid (coin radii) and ``T_max`` on it (T0, ``nan`` beyond the limit).
     r_m : float
         The held edge.
+    near_valid : ndarray of bool, optional
+        The flag of the states at ``(1 - NEAR) T_max`` of the columns where ``T_max`` is
+        finite, when already solved (:func:`_panel_data` solves them with its map).
 
     Returns
     -------
@@ -278,7 +298,9 @@ def unrealizable(mat, r_c, tmax, r_m=R_M_DEFAULT):
     """
     fin = np.flatnonzero(np.isfinite(tmax))
     bad = np.zeros(len(r_c), bool)  # a loose tolerance: only the flag is wanted
-    bad[fin] = ~_valid(mat, r_c[fin], tmax[fin] * (1 - NEAR), r_m, rtol=PROBE_RTOL)
+    if near_valid is None:
+        near_valid = _valid(mat, r_c[fin], tmax[fin] * (1 - NEAR), r_m, rtol=PROBE_RTOL)
+    bad[fin] = ~near_valid
     if not bad.any():
         return None
     cols = np.flatnonzero(bad)
@@ -301,10 +323,18 @@ def _panel_data(mat, grid, r_m):
     lock = mat.lock_r_c()
     r_c = grid if lock is None else np.union1d(grid[grid > lock], [lock * (1 + 1e-6)])
     tmax = _t_max(mat, r_c, r_m)
-    unreal = unrealizable(mat, r_c, tmax, r_m)
+    # the map to T_TOP and the states near T_max that find the folds that are not
+    # realizable, in one batch; with such folds the map goes on to T_TALL
+    fin = np.isfinite(tmax)
+    levels = np.linspace(0.0, T_TOP, round(T_TOP / DT) + 1)
+    mu, valid, near = _map_states(mat, r_c, levels, tmax, r_m, (r_c[fin], tmax[fin] * (1 - NEAR)))
+    unreal = unrealizable(mat, r_c, tmax, r_m, near_valid=near)
     top = T_TOP if unreal is None else T_TALL  # a taller axis shows them (near T_max)
-    levels = np.linspace(0.0, top, round(top / DT) + 1)
-    d = slope_map(mat.name, mat.params(), r_c, levels, r_m, tmax)
+    if unreal is not None:
+        more = np.linspace(0.0, T_TALL, round(T_TALL / DT) + 1)[levels.size :]
+        mu2, valid2, _ = _map_states(mat, r_c, more, tmax, r_m)
+        levels, mu, valid = np.r_[levels, more], np.r_[mu, mu2], np.r_[valid, valid2]
+    d = _with_slope(mu, valid, r_c, levels, tmax)
     rel = release_lines(mat, RELEASE_MU, r_m)  # as the materials' release figure
     ok = np.isfinite(tmax)
     fall = falling_region(mat, r_c, levels, d["slope"], tmax, r_m)
