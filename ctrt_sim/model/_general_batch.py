@@ -23,7 +23,8 @@ from .capstan import top_tension
 from .material import radial_tension
 
 Z_FAR = math.log(1e-15)  # a fold 1e-15 from vanishing: the far end of the q bracket
-FAMILY_N = 48  # states per distinct r_c of the fold family that gives first guesses
+FAMILY_N = 48  # states per distinct r_c of the fold family that gives first guesses...
+FAMILY_MAX = 1024  # ... up to this many (at most FAMILY_SHARE of the batch): a long stick phase
 FAMILY_SHARE = 0.25  # ... when the families cost at most this share of the batch
 FAMILY_REACH = 1.05  # the family reaches a little past the deepest guess (p >= 1)
 SECANT_PASSES = 6  # passes of the batch secant before Illinois takes the rest
@@ -78,29 +79,33 @@ def _solve_q(mat, rc, T, L, tmax, r_m, rtol):
 
 
 def _family_guess(mat, rc, L, tmax, lyt, r_m, rtol):
-    """First guesses ``z`` and slopes ``dF/dz`` per element, read off a fold family of
-    ``FAMILY_N`` states per distinct ``r_c`` (``F`` is nearly linear in ``z``, so
-    linear interpolation of ``z`` against ``ln(1 - T_ext/T_max)`` is close), each
-    family at the tightest tolerance of its elements; None when the families would
-    cost more than ``FAMILY_SHARE`` of the batch."""
+    """First guesses ``z`` and slopes ``dF/dz`` per element, read off a fold family per
+    distinct ``r_c`` (``F`` is nearly linear in ``z``, so linear interpolation of ``z``
+    against ``ln(1 - T_ext/T_max)`` is close), each family at the tightest tolerance
+    of its elements; None when families of ``FAMILY_N`` states would cost more than
+    ``FAMILY_SHARE`` of the batch. A family has as many states as that share allows,
+    up to ``FAMILY_MAX``: the closer the guesses, the fewer secant passes over the
+    whole batch (a 28,000-state stick phase: two and a small third, against three and
+    a third of a third with 48)."""
     uniq, first, inv = np.unique(rc, return_index=True, return_inverse=True)
     inv = inv.ravel()
     if uniq.size * FAMILY_N > FAMILY_SHARE * rc.size:
         return None
+    n = min(FAMILY_MAX, int(FAMILY_SHARE * rc.size / uniq.size))  # >= FAMILY_N
     z_lo = np.zeros(uniq.size)
     np.minimum.at(z_lo, inv, lyt)  # the deepest ln(1 - T/T_max) of each r_c
     rtol_u = np.full(uniq.size, np.inf)
     np.minimum.at(rtol_u, inv, rtol)
-    rtol_f = np.repeat(rtol_u, FAMILY_N)
+    rtol_f = np.repeat(rtol_u, n)
     # from the deepest guess (p >= 1: z >= ln(1 - T/T_max)) up to rest, z = 0
-    grid = (FAMILY_REACH * z_lo)[:, None] * np.linspace(1.0, 0.0, FAMILY_N)[None, :]
-    rc_f, tmax_f = np.repeat(uniq, FAMILY_N), np.repeat(tmax[first], FAMILY_N)
+    grid = (FAMILY_REACH * z_lo)[:, None] * np.linspace(1.0, 0.0, n)[None, :]
+    rc_f, tmax_f = np.repeat(uniq, n), np.repeat(tmax[first], n)
     x = 1.0 - np.expm1(grid.ravel()) * (1.0 / rc_f - 1.0)
     with np.errstate(invalid="ignore", divide="ignore"):
         tau, _ = sh.region2_batch(mat, x, 1.0 / rc_f, rtol_f)
         a_m, b_m = sh.region3_batch(mat, x, np.log(r_m / (rc_f * np.exp(tau))), rtol_f)
         Tf = mat.T_radial(a_m, b_m)
-    Y = np.log1p(-np.minimum(Tf / tmax_f, 1.0 - 1e-16)).reshape(uniq.size, FAMILY_N)
+    Y = np.log1p(-np.minimum(Tf / tmax_f, 1.0 - 1e-16)).reshape(uniq.size, n)
     z0, slope = np.full(rc.size, np.nan), np.full(rc.size, np.nan)
     for k in range(uniq.size):  # along the grid z rises to 0 and so does Y
         Yk, zk = Y[k], grid[k]
