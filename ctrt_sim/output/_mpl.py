@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import bisect
+import itertools
+
 CAPTION_PT = 8.0  # caption font size (points)
 
 
@@ -104,6 +107,11 @@ def wrap(fig, text, fontsize, frac=0.97, **font):
     """``text`` wrapped to ``frac`` of the width of ``fig`` (existing line breaks
     kept; a break never falls inside ``a = b`` or inside ``$...$``).
 
+    Each line takes as many words as fit (at least one): the same lines as adding
+    words one by one while the line fits, since a line only widens as words are
+    added, found from a guess at the break (the last line's width per character)
+    with two or three measurements a line instead of one a word.
+
     Parameters
     ----------
     fig : matplotlib.figure.Figure
@@ -122,18 +130,40 @@ def wrap(fig, text, fontsize, frac=0.97, **font):
     str
     """
     room = frac * fig.get_figwidth() * 72
+    per_char = [0.5 * fontsize]  # points a character, from the last line measured
     out = []
     for para in text.split("\n"):
-        words, line = _words(para), ""
-        for w in words:
-            trial = f"{line} {w}" if line else w
-            if line and text_width(trial, fontsize, **font) > room:
-                out.append(line)
-                line = w
-            else:
-                line = trial
-        out.append(line)
+        words = _words(para)
+        if not words:
+            out.append("")
+        while words:
+            k = _fitting(words, room, per_char, lambda s: text_width(s, fontsize, **font))
+            out.append(" ".join(words[:k]))
+            words = words[k:]
     return "\n".join(out)
+
+
+def _fitting(words, room, per_char, width):
+    """The most leading ``words`` (at least one) whose line is at most ``room`` wide;
+    ``per_char`` (a one-element list) holds and updates the guess of a character's width."""
+
+    def fits(k):
+        line = " ".join(words[:k])
+        w = width(line)
+        per_char[0] = w / max(len(line), 1)
+        return w <= room
+
+    ends = list(itertools.accumulate(len(w) + 1 for w in words))  # a line's length + 1
+    k = min(max(bisect.bisect_right(ends, room / per_char[0] + 1), 1), len(words))
+    if fits(k):
+        while k < len(words) and fits(k + 1):
+            k += 1
+        return k
+    while k > 1:
+        k -= 1
+        if fits(k):
+            return k
+    return 1
 
 
 def _words(para):
