@@ -52,6 +52,7 @@ DESIGN_TABLES = ("design",)  # a design file (ctrt_sim.design) is known by its [
 COMMANDS = {"scene": "ctrt-sim run", "sweep": "ctrt-sim sweep", "design": "ctrt-sim design"}
 MODEL_TABLE = "material"  # its other keys are the chosen model's parameters
 STEP_KEYS = ("ramp_to", "duration", "hold")
+STEP_CHECKS = {"ramp_to": ("ge", 0.0), "duration": ("gt", 0.0), "hold": ("gt", 0.0)}
 
 
 def model_params(model: str) -> tuple[str, ...]:
@@ -144,13 +145,13 @@ def _check_step(i: int, st, probs: Problems) -> bool:
         if "ramp_to" in st or "duration" in st:
             probs.add(p, f"{p}: a step is either a ramp (ramp_to, duration) or a hold, not both")
         else:
-            check_value(f"{p}.hold", st["hold"], "num", ("gt", 0.0), probs)
+            check_value(f"{p}.hold", st["hold"], "num", STEP_CHECKS["hold"], probs)
     elif "ramp_to" in st or "duration" in st:
-        for k, chk in (("ramp_to", ("ge", 0.0)), ("duration", ("gt", 0.0))):
+        for k in ("ramp_to", "duration"):
             if k not in st:
                 probs.add(f"{p}.{k}", f"{p}: missing key '{k}' (a ramp needs ramp_to and duration)")
             else:
-                check_value(f"{p}.{k}", st[k], "num", chk, probs)
+                check_value(f"{p}.{k}", st[k], "num", STEP_CHECKS[k], probs)
     elif all(k in STEP_KEYS for k in st):
         probs.add(p, f"{p}: empty step; use {{ ramp_to = T, duration = s }} or {{ hold = s }}")
     return len(probs) == n0

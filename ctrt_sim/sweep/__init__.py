@@ -6,8 +6,9 @@ are reused: the input digest), :mod:`report` (the command's words), :mod:`plot`,
 :mod:`map` and :mod:`map_plot`.
 """
 
+from ._values import range_values
 from .run import SweepInterrupted, SweepRun, run_point, run_sweep
-from .spec import Sweep, load_sweep, point_scene, range_values
+from .spec import Sweep, load_sweep, point_scene
 
 __all__ = [
     "Sweep",

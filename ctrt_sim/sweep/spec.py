@@ -86,18 +86,22 @@ from __future__ import annotations
 
 import copy
 import itertools
-import math
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
 from .._checks import fmt as _fmt
 from .._checks import suggest as _suggest
 from ..errors import SceneError
-from ..model.catalog import names as material_names
-from ..sim._schema import SCHEMA, Problems, check_kind, check_value, model_params, read_toml
+from ..sim._schema import (
+    SCHEMA,
+    Problems,
+    check_kind,
+    check_value,
+    model_params,
+    read_toml,
+)
 from ..sim.scene import scene_from_dict
-from ._values import MAX_VALUES, range_values
+from .grid import STEP_RE, cell, parse_grid
 from .map_spec import parse_map
 
 SWEEP_CSV = "sweep.csv"
@@ -107,7 +111,6 @@ MAP_CSV = "map.csv"
 MAP_PNG = "map.png"
 STALE_CSV = "sweep.stale.csv"  # rows set aside: changed input, or no longer in the grid
 DIGEST_COLUMN = "input_sha256"  # the last column of sweep.csv
-MAX_POINTS = 100_000
 
 RESULT_COLUMNS = [
     "status",  # ok | invalid (scene rejected) | error (solver failed) | crashed (worker died)
@@ -128,9 +131,6 @@ RESULT_COLUMNS = [
 ]
 _TOP_KEYS = {"sweep": None, "grid": None, "units": None, "map": None}
 _SWEEP_KEYS = ("name", "base", "description")
-_STEP_FIELDS = ("ramp_to", "duration", "hold")
-_SKIP_TABLES = ("scene", "output")  # not sweepable: the name is set per point, no animation
-STEP_RE = re.compile(r"^push\.steps\[(\d+)\]\.(\w+)$")
 
 
 @dataclass(frozen=True)
@@ -164,135 +164,6 @@ class Sweep:
         return ", ".join(f"{k}={cell(v)}" for k, v in zip(self.keys, values, strict=True))
 
 
-def cell(v) -> str:
-    """How a value is written in the CSV (and keyed for resuming)."""
-    if v is None:
-        return ""
-    if isinstance(v, bool):
-        return "True" if v else "False"
-    if isinstance(v, float):
-        return repr(v) if math.isfinite(v) else ""
-    return str(v)
-
-
-# ----------------------------------------------------------------------------- the file
-
-
-def _key_kind(key: str, base: dict, errs: list):
-    """The value kind ("num" | "str") of a grid key, or None (problem appended)."""
-    where = f'grid."{key}"'
-    if key == "push.speed":
-        return "num"
-    m = STEP_RE.match(key)
-    if m:
-        i, f = int(m.group(1)), m.group(2)
-        steps = base.get("push", {}).get("steps", [])
-        if f not in _STEP_FIELDS:
-            errs.append(
-                f"{where}: unknown step field{_suggest(f, _STEP_FIELDS)}; a step has "
-                "ramp_to, duration or hold"
-            )
-            return None
-        if not isinstance(steps, list) or i >= len(steps):
-            n = len(steps) if isinstance(steps, list) else 0
-            errs.append(f"{where}: the base scene's push has {n} steps (push.steps[0..{n - 1}])")
-            return None
-        st = steps[i] if isinstance(steps[i], dict) else {}
-        is_hold = "hold" in st
-        if is_hold != (f == "hold"):
-            kind = "a hold" if is_hold else "a ramp"
-            use = "hold" if is_hold else "ramp_to or duration"
-            errs.append(f"{where}: step {i} of the base push is {kind} step; sweep its {use}")
-            return None
-        return "num"
-    known = [f"{t}.{k}" for t, body in SCHEMA.items() if t not in _SKIP_TABLES for k in body] + [
-        "push.speed",
-        "push.steps[0].ramp_to",
-    ]
-    t, _, k = key.partition(".")
-    if t == "material" and k in {p for m in material_names() for p in model_params(m)}:
-        return "num"  # a model's parameter (checked against the model at each point)
-    known += [f"material.{p}" for m in material_names() for p in model_params(m)]
-    if t in _SKIP_TABLES:
-        errs.append(
-            f"{where}: [{t}] cannot be swept (each point is named after its values and"
-            " runs without animation)"
-        )
-        return None
-    if t not in SCHEMA or not k or k not in SCHEMA[t] or k == "steps":
-        if t == "push" and k == "steps":
-            hint = " (sweep one field of a step, e.g. 'push.steps[0].ramp_to')"
-        else:
-            hint = _suggest(key, known)
-        errs.append(
-            f"{where}: not a scene parameter{hint}; a grid key is table.key, e.g. "
-            "'sheet.r_c', 'friction.static', 'push.steps[0].duration', 'push.speed'"
-        )
-        return None
-    return {"int": "num"}.get(SCHEMA[t][k][0], SCHEMA[t][k][0])
-
-
-def _grid_values(key: str, spec, kind: str, errs: list):
-    where = f'grid."{key}"'
-    if isinstance(spec, dict):
-        if kind != "num":
-            errs.append(f"{where}: a range {{ from, to, num }} needs a numeric parameter")
-            return None
-        vals = range_values(where, spec, errs)
-        if vals is None:
-            return None
-    elif isinstance(spec, list):
-        vals = spec
-    else:
-        vals = [spec]
-    if not vals:
-        errs.append(f"{where} = []: needs at least one value")
-        return None
-    if len(vals) > MAX_VALUES:
-        errs.append(f"{where}: {len(vals)} values, at most {MAX_VALUES}")
-        return None
-    for v in vals:
-        if kind == "num":
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                errs.append(f"{where} = {_fmt(spec)}: every value must be a finite number")
-                return None
-            if key == "push.speed" and not v > 0:
-                errs.append(f"{where}: value {v!r} must be > 0 (a factor on the push rate)")
-                return None
-        elif not isinstance(v, str):
-            errs.append(f"{where} = {_fmt(spec)}: every value must be a string")
-            return None
-        elif key == "material.model" and v.strip().lower() not in material_names():
-            errs.append(
-                f"{where}: value {v!r} must be one of {', '.join(material_names())}"
-                f"{_suggest(v, material_names())}"
-            )
-            return None
-    if kind == "num":  # 1 and 1.0 are the same point
-        vals = [float(v) for v in vals]
-    cells = [cell(v) for v in vals]
-    if len(set(cells)) != len(cells):
-        errs.append(f"{where} = {_fmt(spec)}: repeats a value")
-        return None
-    return tuple(vals)
-
-
-def _check_model_params(base, keys, values, errs):
-    """A swept material parameter must belong to some model of the sweep."""
-    if "material.model" in keys:
-        models = set(values[keys.index("material.model")])
-    else:
-        models = {base.get("material", {}).get("model", "neo-hookean")}
-    for k in keys:
-        t, _, p = k.partition(".")
-        if t == "material" and p != "model":
-            if not any(p in model_params(m) for m in models):
-                errs.append(
-                    f'grid."{k}": not a parameter of {" or ".join(sorted(models))}; '
-                    "sweep material.model too, or change the base scene's model"
-                )
-
-
 def load_sweep(path) -> Sweep:
     """Read and validate a sweep file.
 
@@ -322,7 +193,7 @@ def load_sweep(path) -> Sweep:
     keys, values, log_keys = [], [], []
     if "grid" in raw:
         base_path, base = _base(path, sw, errs)
-        keys, values, log_keys = _grid(raw["grid"], base, errs)
+        keys, values, log_keys = parse_grid(raw["grid"], base, errs)
     map_spec = None
     if "map" in raw:
         map_units = units  # the sweep's [units], else the (validated) base scene's
@@ -398,28 +269,6 @@ def _base(path, sw, errs):
         errs.append(f"sweep.base = {sw['base']!r}: the base scene is not valid: {e}")
         errs.raise_if_any(str(path))
     return base_path, base
-
-
-def _grid(grid, base, errs):
-    """``(keys, values, log_keys)`` of the ``[grid]`` table."""
-    keys, values, log_keys = [], [], []
-    if not grid:
-        errs.append('[grid]: empty; name at least one parameter, e.g. "sheet.r_c" = [0.3]')
-    for key, spec in grid.items():
-        kind = _key_kind(key, base, errs)
-        if kind is None:
-            continue
-        vals = _grid_values(key, spec, kind, errs)
-        if vals is not None:
-            keys.append(key)
-            values.append(vals)
-            if isinstance(spec, dict) and spec.get("scale") == "log":
-                log_keys.append(key)
-    _check_model_params(base, keys, values, errs)
-    n = math.prod(len(v) for v in values) if values else 0
-    if n > MAX_POINTS:
-        errs.append(f"[grid]: {n} points; at most {MAX_POINTS} in one sweep")
-    return keys, values, log_keys
 
 
 def _without_output(d: dict) -> dict:

@@ -166,6 +166,28 @@ BAD = [
         "material.J_m",
         "not a parameter of neo-hookean",
     ),
+    # a value wrong on its own, as it would be in a scene (not a row marked invalid)
+    (
+        '[sweep]\nbase = "base.toml"\n[grid]\n"friction.static" = [0.6, -0.8]\n',
+        "friction.static",
+        "value -0.8 must be >= 0",
+    ),
+    (
+        '[sweep]\nbase = "base.toml"\n[grid]\n"sheet.r_c" = { from = 0.5, to = 1.5, num = 3 }\n',
+        "sheet.r_c",
+        "value 1.0 must be in (0, 1)",
+    ),
+    (
+        '[sweep]\nbase = "base.toml"\n[grid]\n"push.steps[0].duration" = [1.0, 0.0]\n',
+        "push.steps[0].duration",
+        "value 0.0 must be > 0",
+    ),
+    (
+        '[sweep]\nbase = "base.toml"\n[grid]\n"material.model" = ["gent"]\n'
+        '"material.J_m" = [30, -1]\n',
+        "material.J_m",
+        "value -1.0 must be > 0 (gent)",
+    ),
 ]
 
 
