@@ -33,7 +33,8 @@ def atomic_write(path, write) -> Path:
     """Call ``write(tmp_path)`` and move the result to ``path``; returns ``path``.
 
     The temporary file keeps the real extension (writers pick the format by it).
-    On any failure the temporary file is removed and the error re-raised.
+    On any failure the temporary file is removed and the error re-raised (an error in
+    moving it names ``path``: e.g. a folder of that name is in the way).
 
     Parameters
     ----------
@@ -59,7 +60,10 @@ def atomic_write(path, write) -> Path:
         _let_interrupts(back, pending)  # (one that came meanwhile is raised here, once)
         write(Path(tmp))
         os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
+        try:
+            os.replace(tmp, path)
+        except OSError as e:  # (named after the file asked for, not the temporary)
+            raise OSError(e.errno, e.strerror, str(path)) from e
     except BaseException:
         if tmp is not None:
             Path(tmp).unlink(missing_ok=True)

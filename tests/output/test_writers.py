@@ -107,3 +107,11 @@ def test_an_interrupt_as_the_handlers_are_swapped_leaves_both_as_they_were(
 def test_a_written_file_is_whole_and_the_temporary_gone(tmp_path):
     p = atomic_write(tmp_path / "b.csv", lambda q: q.write_text("x,y\n"))
     assert p.read_text() == "x,y\n" and [f.name for f in tmp_path.iterdir()] == ["b.csv"]
+
+
+def test_a_folder_in_the_way_is_named_not_the_temporary(tmp_path):
+    (tmp_path / "timeseries.csv").mkdir()
+    with pytest.raises(OSError) as ei:
+        atomic_write(tmp_path / "timeseries.csv", lambda p: p.write_text("t_s\n"))
+    assert ei.value.filename == str(tmp_path / "timeseries.csv")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["timeseries.csv"]  # no temporary
