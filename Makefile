@@ -6,6 +6,7 @@ BIN := $(VENV)/bin
 SCENE ?= scenarios/classic_quarter.toml
 
 .PHONY: demo test lint docs bench figures showcase showcase-figures showcase-map showcase-gif \
+	showcase-design \
 	showcase-bench clean bytecode
 
 $(BIN)/activate:
@@ -60,7 +61,7 @@ figures: $(VENV)/.installed bytecode
 SHOWCASE := outputs/showcase
 SHOWTMP := outputs/.showcase-tmp
 
-showcase: showcase-figures showcase-map showcase-gif showcase-bench
+showcase: showcase-figures showcase-map showcase-gif showcase-design showcase-bench
 	rm -rf $(SHOWTMP)
 
 showcase-figures: $(VENV)/.installed bytecode
@@ -76,6 +77,12 @@ showcase-map: $(VENV)/.installed bytecode
 	$(BIN)/ctrt-sim sweep scenarios/will_it_work_sweep.toml --out $(SHOWTMP)/map
 	mkdir -p $(SHOWCASE)
 	cp $(SHOWTMP)/map/map.png $(SHOWCASE)/will_it_work_map.png
+
+showcase-design: $(VENV)/.installed bytecode
+	rm -rf $(SHOWTMP)/design
+	$(BIN)/ctrt-sim design scenarios/design_2euro_balloon.toml --out $(SHOWTMP)/design
+	mkdir -p $(SHOWCASE)
+	cp $(SHOWTMP)/design/design.png $(SHOWCASE)/design_2euro_balloon.png
 
 showcase-gif: $(VENV)/.installed bytecode
 	rm -rf $(SHOWTMP)/run

@@ -12,15 +12,13 @@ on stderr, nothing written). Each command imports what it needs when it runs.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
 import os
-import signal
 import sys
 import time
 from pathlib import Path
 
 from . import _progress
+from ._streams import guarded
 from ._version import __version__
 from .errors import CtrtError, InputError, SceneError
 
@@ -41,7 +39,7 @@ def _cmd_solve(args) -> int:
     from .errors import NoEquilibriumError
     from .model.equilibrium import T_max, equilibrium, release_tension
 
-    kw = dict(material=args.material, r_m=args.r_m, rtol=args.rtol)
+    kw = dict(material=_material_option(args.material), r_m=args.r_m, rtol=args.rtol)
     e = equilibrium(args.r_c, args.T_ext, **kw)
     release = None
     if args.mu is not None:
@@ -59,6 +57,17 @@ def _cmd_solve(args) -> int:
     else:
         print("(add --out DIR to save the R(r), tension and thickness plot)")
     return 0
+
+
+def _material_option(spec: str):
+    """The material of ``--material SPEC``; a bad one is an error naming the option."""
+    from .model.catalog import get_material
+
+    try:
+        return get_material(spec)
+    except InputError as e:
+        head = "--material" if e.key == "material" else f"--material {spec!r}"  # (quoted in e)
+        raise InputError(f"{head}: {e}", key="--material") from None
 
 
 def _cmd_validate(args) -> int:
@@ -244,16 +253,33 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_design(args) -> int:
-    """A bad design file raises :class:`SceneError` before anything is written."""
+    """A bad design file raises :class:`SceneError` before anything is written; an
+    interrupt while it is computed writes nothing, one while its files are written
+    keeps the whole ones (and none of an earlier design's)."""
     from .design import design, load_design
+    from .design.run import DESIGN_FILES
 
     path = _resolve(args.design)
     d = load_design(path)
     out = Path(args.out) if args.out else Path("outputs") / path.stem
-    res = design(d, workers=args.workers, executor=args.executor, address=args.address)
+    try:
+        res = design(d, workers=args.workers, executor=args.executor, address=args.address)
+    except KeyboardInterrupt:
+        print("ctrt-sim: interrupted during the design: nothing written", file=sys.stderr)
+        return 130
     for w in res.warnings:
         print(f"ctrt-sim: warning: {w}", file=sys.stderr)
-    written = res.write(out)
+    try:
+        written = res.write(out)
+    except KeyboardInterrupt:
+        kept = [n for n in DESIGN_FILES if (out / n).exists()]
+        lost = [n for n in DESIGN_FILES if n not in kept]
+        said = f"kept {', '.join(kept)}" if kept else "kept no file"
+        print(
+            f"ctrt-sim: interrupted: {said}; {', '.join(lost)} not written (in {out})",
+            file=sys.stderr,
+        )
+        return 130
     where = "on Dask" if args.executor == "dask" else f"on {res.workers} worker(s)"
     print(
         f"{d.name} ({d.material.spec()}): {len(d.r_c)} stretches x {d.samples} samples "
@@ -271,14 +297,21 @@ def _cmd_design(args) -> int:
 def _add_solve(sub):
     s = sub.add_parser("solve", help="one equilibrium state (r_c, T_ext); T_max and the release")
     s.add_argument("r_c", type=float, help="material radius on the coin edge (0 < r_c < 1)")
-    s.add_argument("T_ext", type=float, nargs="?", default=0.0, help="edge tension in T0")
+    s.add_argument(
+        "T_ext", type=float, nargs="?", default=0.0, help="edge tension in T0 (default 0, at rest)"
+    )
     s.add_argument(
         "--material",
         default="neo-hookean",
         help="a material name (default neo-hookean), or with parameters as printed, e.g. "
         "'gent(J_m=20)'; `ctrt-sim materials` lists them all",
     )
-    s.add_argument("--mu", type=float, default=None, help="static friction: also the release")
+    s.add_argument(
+        "--mu",
+        type=float,
+        default=None,
+        help="a static friction mu_s: also print the release tension (where mu_c = mu_s)",
+    )
     s.add_argument("--r-m", dest="r_m", type=float, default=1.2, help="held edge (default 1.2)")
     s.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
     s.add_argument("--out", default=None, help="folder for profile.png")
@@ -302,7 +335,7 @@ def _add_run(sub):
         "--animation",
         default=None,
         metavar="NAME.gif|NAME.mp4",
-        help="also write this animation (in the output folder)",
+        help="write this animation (in the output folder), in place of the scene's own",
     )
     r.set_defaults(func=_cmd_run)
 
@@ -368,69 +401,6 @@ def _processes(text: str) -> int:
     return n
 
 
-class _Reader(io.TextIOBase):
-    """A text stream that stops writing, quietly, once its reader has gone (a closed pipe,
-    e.g. ``ctrt-sim run ... | head -1``): the rest goes to the null device, as Python's
-    documentation recommends, and the command carries on to its own exit status."""
-
-    def __init__(self, stream):
-        self.stream, self.gone = stream, False
-
-    def _mute(self) -> None:
-        self.gone = True
-        with contextlib.suppress(AttributeError, OSError, ValueError):
-            os.dup2(os.open(os.devnull, os.O_WRONLY), self.stream.fileno())
-
-    def write(self, text: str) -> int:
-        if not self.gone:
-            try:
-                self.stream.write(text)
-            except BrokenPipeError:
-                self._mute()
-        return len(text)
-
-    def flush(self) -> None:
-        if not self.gone:
-            try:
-                self.stream.flush()
-            except BrokenPipeError:
-                self._mute()
-
-    def isatty(self) -> bool:
-        return not self.gone and self.stream.isatty()
-
-    @property
-    def encoding(self):
-        return getattr(self.stream, "encoding", None)
-
-    def fileno(self) -> int:
-        return self.stream.fileno()
-
-
-def _on_sigterm(signum, frame):
-    raise KeyboardInterrupt  # a termination signal takes Ctrl-C's path
-
-
-@contextlib.contextmanager
-def _guarded():
-    """For one command: SIGTERM raises ``KeyboardInterrupt``, and a closed stdout or stderr
-    is not an error; both are restored afterwards."""
-    streams = sys.stdout, sys.stderr
-    try:
-        old = signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:  # not the main thread: signals cannot be handled here
-        old = None
-    sys.stdout, sys.stderr = _Reader(sys.stdout), _Reader(sys.stderr)
-    try:
-        yield
-    finally:
-        sys.stdout.flush()
-        sys.stderr.flush()
-        sys.stdout, sys.stderr = streams
-        if old is not None:
-            signal.signal(signal.SIGTERM, old)
-
-
 def _dispatch(args) -> int:
     try:
         if getattr(args, "out", None) is not None:
@@ -469,7 +439,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         print("ctrt-sim: error: no command given (choose one above)", file=sys.stderr)
         return 2
-    with _guarded():
+    with guarded():
         _progress.enable(sys.stderr.isatty())
         try:
             return _dispatch(args)

@@ -321,6 +321,9 @@ def test_solve_accepts_printed_material_names_and_gives_release_and_T_max(capsys
     assert code == 0 and "cannot hold even at rest" in so
     code, _, se = run_cli(["solve", "0.4", "--material", "gent(Jm=20)"], capsys)
     assert code == 2 and "did you mean 'J_m'" in se and len(se.strip().splitlines()) == 1
+    assert se.startswith("ctrt-sim: error: --material 'gent(Jm=20)': ")  # the option named
+    code, _, se = run_cli(["solve", "0.4", "--material", "gent(J_m=20"], capsys)
+    assert code == 2 and se.startswith("ctrt-sim: error: --material: material = 'gent(J_m=20'")
 
 
 def test_a_sweep_file_is_named_as_such(capsys):

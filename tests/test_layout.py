@@ -20,6 +20,7 @@ RANK = {
     "_checks": 0,
     "_version": 0,
     "_progress": 0,
+    "_streams": 0,
     "_pool": 1,  # it hands the workers the registered materials (model.catalog)
     "_resources": 0,
     "_report": 6,

@@ -110,7 +110,7 @@ def sentence(row: dict, d) -> str:
     str
     """
     words = (
-        f"draw a circle of {row['circle_diameter_mm']:.1f} mm on the relaxed sheet, "
+        f"draw a circle {row['circle_diameter_mm']:.1f} mm across on the relaxed sheet, "
         f"stretch it over the coin's edge: holds with {pct(row['p_hold'])}, "
         f"releases under {d.max_pull_N:g} N with {pct(row['p_release'])}"
     )

@@ -18,6 +18,7 @@ from .spec import Design, load_design
 from .values import draw_all, truncation_notes
 
 DESIGN_JSON, DESIGN_CSV, DESIGN_PNG = "design.json", "design.csv", "design.png"
+DESIGN_FILES = (DESIGN_JSON, DESIGN_CSV, DESIGN_PNG)  # in the order written
 
 
 @dataclass
@@ -88,7 +89,9 @@ class DesignResult:
         return buf.getvalue()
 
     def write(self, out) -> list[Path]:
-        """Write ``design.json``, ``design.csv`` and ``design.png`` into ``out``.
+        """Write ``design.json``, ``design.csv`` and ``design.png`` into ``out``, each
+        whole; those an earlier design left there are removed first, so that the folder
+        never mixes two designs' files (an interrupt meanwhile leaves only this one's).
 
         Parameters
         ----------
@@ -104,6 +107,8 @@ class DesignResult:
 
         out = Path(out)
         text = json.dumps(self.to_dict(), indent=2, allow_nan=False)
+        for name in DESIGN_FILES:
+            (out / name).unlink(missing_ok=True)
         paths = [write_text(out / DESIGN_JSON, text + "\n")]
         paths.append(write_text(out / DESIGN_CSV, self.csv_text()))
         paths.append(save_figure(build_design_figure(self), out / DESIGN_PNG))

@@ -185,7 +185,8 @@ def test_cli_writes_the_three_files_and_prints_the_sentence(tmp_path):
     r = _cli("design", str(p), "--out", str(out))
     assert r.returncode == 0, r.stderr
     assert sorted(x.name for x in out.iterdir()) == ["design.csv", "design.json", "design.png"]
-    assert "Draw a circle of" in r.stdout and "holds with" in r.stdout
+    assert "Draw a circle " in r.stdout and " mm across on the relaxed sheet" in r.stdout
+    assert "holds with" in r.stdout
     assert "releases under 4 N with" in r.stdout
     import json
 
@@ -206,3 +207,37 @@ def test_load_design_by_shipped_name():
     d = load_design("design_quarter_dental_dam")
     assert d.name == "a US quarter under a latex dental dam"
     assert load_design("design_2euro_balloon.toml").material.name == "mooney-rivlin"
+
+
+def test_an_interrupt_while_computing_writes_nothing(tmp_path, capsys, monkeypatch):
+    import importlib
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    # (the package's top level exports the function design, which hides the module)
+    monkeypatch.setattr(importlib.import_module("ctrt_sim.design"), "design", interrupted)
+    out = tmp_path / "o"
+    assert main(["design", str(_write(tmp_path, small())), "--out", str(out)]) == 130
+    assert "interrupted during the design: nothing written" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_an_interrupt_while_writing_keeps_whole_files_and_none_of_an_earlier_design(
+    tmp_path, capsys, monkeypatch
+):
+    import ctrt_sim.output.writers as W
+
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "design.png").write_bytes(b"an earlier design's picture")
+    (out / "mine.txt").write_text("kept")
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(W, "save_figure", interrupted)  # design.png is written last
+    assert main(["design", str(_write(tmp_path, small())), "--out", str(out)]) == 130
+    err = capsys.readouterr().err
+    assert "kept design.json, design.csv; design.png not written" in err
+    assert sorted(p.name for p in out.iterdir()) == ["design.csv", "design.json", "mine.txt"]
