@@ -16,11 +16,10 @@ from .._checks import suggest as _suggest
 from ..errors import CtrtError, InputError
 from ..model.catalog import material_class
 from ..model.catalog import names as material_names
-from ..sim._schema import SCHEMA, STEP_CHECKS, Problems, check_value, model_params
+from ..sim._schema import SCHEMA, STEP_CHECKS, STEP_KEYS, Problems, check_value, model_params
 from ._values import MAX_VALUES, range_values
 
 MAX_POINTS = 100_000
-_STEP_FIELDS = ("ramp_to", "duration", "hold")
 _SKIP_TABLES = ("scene", "output")  # not sweepable: the name is set per point, no animation
 STEP_RE = re.compile(r"^push\.steps\[(\d+)\]\.(\w+)$")
 
@@ -85,9 +84,9 @@ def _key_kind(key: str, base: dict, errs: list):
     if m:
         i, f = int(m.group(1)), m.group(2)
         steps = base.get("push", {}).get("steps", [])
-        if f not in _STEP_FIELDS:
+        if f not in STEP_KEYS:
             errs.append(
-                f"{where}: unknown step field{_suggest(f, _STEP_FIELDS)}; a step has "
+                f"{where}: unknown step field{_suggest(f, STEP_KEYS)}; a step has "
                 "ramp_to, duration or hold"
             )
             return None
@@ -177,10 +176,7 @@ def _grid_values(key: str, spec, kind: str, errs: list):
 
 def _check_model_params(base, keys, values, errs):
     """A swept material parameter must belong to some model of the sweep."""
-    if "material.model" in keys:
-        models = set(values[keys.index("material.model")])
-    else:
-        models = {base.get("material", {}).get("model", "neo-hookean")}
+    models = _models(base, keys, values)
     for k in keys:
         t, _, p = k.partition(".")
         if t == "material" and p != "model":
@@ -204,9 +200,10 @@ def _check_each_value(base, keys, values, errs):
     range) is an error in the file, as it would be in a scene: one problem per key, for
     its first such value. Values wrong only in combination (static friction below
     kinetic) are left to each point, which is then recorded as ``invalid``."""
+    models = _models(base, keys, values)
     for key, vals in zip(keys, values, strict=True):
         for v in vals:
-            why = _wrong_alone(key, v, _models(base, keys, values))
+            why = _wrong_alone(key, v, models)
             if why is not None:
                 errs.append(f'grid."{key}": value {_fmt(v)} {why}')
                 break
