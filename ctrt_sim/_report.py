@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from ._resources import first_sentence, shipped_files
 from .sim._schema import kind_of, read_toml
-from .sim.kinds import EventKind, StopReason
+from .sim.kinds import EventKind, Phase, StopReason
 
 MAX_LISTED = 12  # events listed one by one; beyond, the first and last few and the counts
 
@@ -52,7 +52,8 @@ def _units_line(res) -> str:
         top = max(rows, key=lambda r: r["edge_force_N"])
         line += (
             f"; the largest pull on the held edge {top['edge_force_N']:.4g} N "
-            f"(t = {top['t_s']:.4f} s, T_ext = {top['T_ext_N_per_m']:.4g} N/m)"
+            f"(t = {top['t_s']:.4f} s, T_ext = {top['T_ext_N_per_m']:.4g} N/m, "
+            f"the rubber {Phase(top['phase']).words})"
         )
     return line
 

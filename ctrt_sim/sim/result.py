@@ -143,9 +143,19 @@ class Result:
         if sc.units:
             T0 = sc.units.T0_N_per_m
             rel = self.first(EventKind.SLIP_START)
+            pulls = [r for r in self.rows if r.get("edge_force_N") is not None]
+            at_rel = [
+                r for r in pulls if rel is not None and (r["t_s"], r["r_c"]) == (rel.t, rel.r_c)
+            ]
+            top = max(pulls, key=lambda r: r["edge_force_N"]) if pulls else None
             out["units"] = {
                 "T0_N_per_m": T0,
                 "release_T_ext_N_per_m": None if rel is None else rel.T_ext * T0,
+                # the pull on the held edge, T_ext 2 pi R(r_m) R_c (N): at the release,
+                # and the largest of the run (during a slip R(r_m) grows at frozen T_ext)
+                "release_edge_force_N": at_rel[0]["edge_force_N"] if at_rel else None,
+                "max_edge_force_N": None if top is None else top["edge_force_N"],
+                "max_edge_force_t_s": None if top is None else top["t_s"],
             }
         return out
 

@@ -219,8 +219,14 @@ def test_units_columns_only_with_units(scenarios):
     T0 = 4 * 0.35e6 * 0.3e-3  # 4 G h0 in N/m
     r = res.rows[10]
     assert r["T_ext_N_per_m"] == pytest.approx(r["T_ext_T0"] * T0)
-    assert res.summary()["units"]["T0_N_per_m"] == pytest.approx(T0)
-    assert "edge_force_N" not in run().columns
+    u = res.summary()["units"]
+    assert u["T0_N_per_m"] == pytest.approx(T0)
+    rel = res.first("slip_start")
+    at_rel = next(r for r in res.rows if (r["t_s"], r["r_c"]) == (rel.t, rel.r_c))
+    assert u["release_edge_force_N"] == at_rel["edge_force_N"] > 0
+    pulls = [r["edge_force_N"] for r in res.rows if r["edge_force_N"] is not None]
+    assert u["max_edge_force_N"] == max(pulls) > u["release_edge_force_N"]  # grows in the slip
+    assert "edge_force_N" not in run().columns and "units" not in run().summary()
 
 
 HEAVY = ("matplotlib", "sksundae", "imageio", "ctrt_sim.output.render", "ctrt_sim.sim.slip")
