@@ -92,6 +92,28 @@ class Problems:
             )
 
 
+def limit_problem(v: float, check) -> str | None:
+    """What a finite number ``v`` breaks of the limit ``check`` (``("open", lo, hi)``,
+    ``("gt", lo)``, ``("ge", lo)``, ``("range", lo, hi)`` or None), e.g. ``"must be >= 0"``;
+    None when it keeps it."""
+    if not check:
+        return None
+    op, *lim = check
+    ok = {
+        "open": lambda: lim[0] < v < lim[1],
+        "gt": lambda: v > lim[0],
+        "ge": lambda: v >= lim[0],
+        "range": lambda: lim[0] <= v <= lim[1],
+    }[op]()
+    if ok:
+        return None
+    if op == "open":
+        return f"must be in ({lim[0]:g}, {lim[1]:g})"
+    if op == "range":
+        return f"must be in [{lim[0]:g}, {lim[1]:g}]"
+    return f"must be {'>' if op == 'gt' else '>='} {lim[0]:g}"
+
+
 def check_value(key: str, v, kind: str, check, probs: Problems):
     """``v`` if it is of ``kind`` and passes ``check``, else None (problem added)."""
     if kind in ("num", "int"):
@@ -104,23 +126,10 @@ def check_value(key: str, v, kind: str, check, probs: Problems):
         if not math.isfinite(v):
             probs.add(key, f"{key} = {fmt(v)}: must be finite")
             return None
-        if check:
-            op, *lim = check
-            ok = {
-                "open": lambda: lim[0] < v < lim[1],
-                "gt": lambda: v > lim[0],
-                "ge": lambda: v >= lim[0],
-                "range": lambda: lim[0] <= v <= lim[1],
-            }[op]()
-            if not ok:
-                if op == "open":
-                    what = f"must be in ({lim[0]:g}, {lim[1]:g})"
-                elif op == "range":
-                    what = f"must be in [{lim[0]:g}, {lim[1]:g}]"
-                else:
-                    what = f"must be {'>' if op == 'gt' else '>='} {lim[0]:g}"
-                probs.add(key, f"{key} = {fmt(v)}: {what}")
-                return None
+        what = limit_problem(v, check)
+        if what is not None:
+            probs.add(key, f"{key} = {fmt(v)}: {what}")
+            return None
         return v
     if kind == "str" and not isinstance(v, str):
         probs.add(key, f"{key} = {fmt(v)}: must be a string")

@@ -16,7 +16,7 @@ from .._checks import suggest as _suggest
 from ..errors import CtrtError, InputError
 from ..model.catalog import material_class
 from ..model.catalog import names as material_names
-from ..sim._schema import SCHEMA, STEP_CHECKS, STEP_KEYS, Problems, check_value, model_params
+from ..sim._schema import SCHEMA, STEP_CHECKS, STEP_KEYS, limit_problem, model_params
 from ._values import MAX_VALUES, range_values
 
 MAX_POINTS = 100_000
@@ -214,7 +214,7 @@ def _wrong_alone(key, v, models):
     m = STEP_RE.match(key)
     t, _, k = key.partition(".")
     if m:
-        kind, check = "num", STEP_CHECKS[m.group(2)]
+        check = STEP_CHECKS[m.group(2)]
     elif t == "material" and k != "model":
         for model in sorted(models):
             try:
@@ -227,9 +227,8 @@ def _wrong_alone(key, v, models):
                 continue
         return None
     elif t in SCHEMA and k in SCHEMA[t]:
-        kind, _, check = SCHEMA[t][k]
+        check = SCHEMA[t][k][2]
     else:
         return None
-    probs = Problems()
-    check_value(key, v, kind, check, probs)
-    return probs.items[0][1].rsplit(": ", 1)[1] if len(probs) else None
+    # (a value here is already of its key's kind: a finite number, or a string)
+    return limit_problem(v, check) if isinstance(v, float) else None
