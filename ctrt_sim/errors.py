@@ -17,6 +17,9 @@ by its message text.
   - :class:`BeyondLimitError`: a stretch beyond the material's limit (Gent's
     locking stretch).
 
+    - :class:`LimitPointError`: the material's edge tension peaks before the
+      fold vanishes (a softening material's snap), which the model does not describe.
+
 - :class:`SolverError`: a numerical solve failed; the message says where.
 - :class:`SceneError`: a scene or sweep file is wrong; ``source`` is the file,
   ``problems`` the list of one-line problems (``key`` is the first key named).
@@ -106,6 +109,11 @@ class FoldLostError(NoEquilibriumError):
 
 class BeyondLimitError(NoEquilibriumError):
     """A stretch beyond the material's limit (for example Gent's locking stretch)."""
+
+
+class LimitPointError(BeyondLimitError):
+    """The edge tension peaks before the fold vanishes (a limit point, where the sheet
+    snaps), so ``T_max`` from the fold's end does not describe the material there."""
 
 
 class WorkerDiedError(CtrtError):

@@ -120,6 +120,8 @@ def evaluate(st, smp: dict, d) -> dict:
 
 
 def _note(st, n_hold, real) -> str:
+    if st.limit_point:
+        return "the edge tension peaks before the fold vanishes (a limit point): beyond the model"
     if st.locked:
         return "beyond the material's locking stretch: no such sheet"
     if n_hold == 0:

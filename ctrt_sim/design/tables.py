@@ -36,6 +36,7 @@ import numpy as np
 from ..errors import NoEquilibriumError
 from ..model.batch import equilibrium_batch, release_tension_batch, rim_radius_batch
 from ..model.equilibrium import equilibrium
+from ..model.limit_point import peaks_early
 from ..sim import cascade
 from ..sim.stepper import DR_MERGE
 
@@ -59,7 +60,11 @@ class Stretch:
     mu_rest : float
         ``mu_c`` at rest (nan when ``locked``): the pocket holds iff ``mu_s >= mu_rest``.
     locked : bool
-        Beyond the material's locking stretch: no such sheet.
+        Beyond the material's locking stretch (no such sheet), or ``limit_point``.
+    limit_point : bool
+        The material's edge tension peaks before the fold vanishes at this ``r_c``: a
+        snap the model does not describe (a softening material; see
+        :class:`ctrt_sim.LimitPointError`).
     s, T, R_rim : ndarray
         The grid in ``s = sqrt(mu_s - mu_rest)``, ``T_release`` and ``R(r_m)`` there
         (realizable points only).
@@ -74,6 +79,7 @@ class Stretch:
     r_c: float
     mu_rest: float = math.nan
     locked: bool = False
+    limit_point: bool = False
     s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     T: np.ndarray = field(default_factory=lambda: np.zeros(0))
     R_rim: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -113,15 +119,16 @@ def _solve(sts, pts, material, r_m, rtol):
 def _rests(r_cs, material, r_m, rtol) -> list[Stretch]:
     """Each stretch's rest state (one batch): ``mu_rest`` and ``R(r_m)`` at rest, or locked."""
     r = np.asarray(r_cs, dtype=float)
-    free = material.top_within_limit(r)
+    peak = peaks_early(material, r, r_m)
+    free = material.top_within_limit(r) & ~peak
     mu, rim = np.full(r.size, np.nan), np.full(r.size, np.nan)
     if free.any():
         d = equilibrium_batch(r[free], 0.0, material=material, r_m=r_m, rtol=rtol)
         mu[free] = np.where(d["valid"], d["mu_c"], np.nan)
         rim[free] = rim_radius_batch(d["r_h"], d["R_h"], material=material, r_m=r_m, rtol=rtol)
     return [
-        Stretch(float(x), mu_rest=float(m), rim_rest=float(R), locked=not bool(f))
-        for x, m, R, f in zip(r, mu, rim, free, strict=True)
+        Stretch(float(x), mu_rest=float(m), rim_rest=float(R), locked=not f, limit_point=bool(p))
+        for x, m, R, f, p in zip(r, mu, rim, free.tolist(), peak.tolist(), strict=True)
     ]
 
 

@@ -34,6 +34,8 @@ from ._qroot import Curve, QRoot
 from ._roots import brent
 from .capstan import mu_c as capstan_mu_c
 from .capstan import top_tension
+from .limit_point import MatKey
+from .limit_point import clear_cache as clear_limit_points
 from .material import radial_tension
 from .state import make_state
 
@@ -51,28 +53,8 @@ def int_rtol(rtol):
     return INT_RTOL_FACTOR * rtol
 
 
-class _MatKey:
-    """A material as a cache key: equal for the same model class with the same parameters."""
-
-    __slots__ = ("mat", "_k")
-
-    def __init__(self, mat):
-        self.mat = mat
-        try:
-            self._k = (type(mat), tuple(sorted(vars(mat).items())))
-            hash(self._k)
-        except TypeError:  # unhashable parameters: only this very object
-            self._k = (type(mat), mat)
-
-    def __hash__(self):
-        return hash(self._k)
-
-    def __eq__(self, other):
-        return isinstance(other, _MatKey) and self._k == other._k
-
-
 @functools.lru_cache(maxsize=TMAX_CACHE)
-def _tmax_cached(key: _MatKey, r_c: float, r_m: float, irt: float) -> float:
+def _tmax_cached(key: MatKey, r_c: float, r_m: float, irt: float) -> float:
     """``T_max``: region 3 from the vanishing fold (``q = 1/r_c`` at ``r_h = r_c``)."""
     L = 1.0 / r_c
     a_m, b_m, _ = sh.region3(key.mat, L, math.log(r_m / r_c), irt)
@@ -86,6 +68,7 @@ def clear_caches() -> None:
     """Forget the cached ``T_max`` values (so that the next solve costs what a single
     call costs; for benchmarks). Warm stores belong to their callers."""
     _tmax_cached.cache_clear()
+    clear_limit_points()
 
 
 class Shooting:
@@ -138,7 +121,7 @@ class Shooting:
         return r_h0
 
     def _tmax(self, mat, r_c, r_m, rtol):
-        return _tmax_cached(_MatKey(mat), float(r_c), float(r_m), int_rtol(rtol))
+        return _tmax_cached(MatKey(mat), float(r_c), float(r_m), int_rtol(rtol))
 
     def T_max(self, mat, r_c, r_m, rtol):
         self.check_rim(mat, r_c, r_m, rtol)
@@ -174,7 +157,7 @@ class Shooting:
         root = QRoot(mat, r_c, r_m, T_ext, tmax, irt)
         if warm is None:
             return root.solve(q_guess, None)
-        key = (_MatKey(mat), r_c, r_m, rtol)
+        key = (MatKey(mat), r_c, r_m, rtol)
         curve = warm.get(key)
         q, pre = root.solve(q_guess, curve if q_guess is not None else None)
         if curve is None:

@@ -20,6 +20,7 @@ from . import shooting as sh
 from ._roots import illinois
 from .capstan import mu_c as capstan_mu_c
 from .capstan import top_tension
+from .limit_point import beyond_model
 from .material import radial_tension
 
 Z_FAR = math.log(1e-15)  # a fold 1e-15 from vanishing: the far end of the q bracket
@@ -144,7 +145,7 @@ def equilibrium_batch(mat, rc, T, r_m, rtol):
     """Arrays ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max, valid`` (flat)."""
     L = 1.0 / rc
     W1_top = mat.derivs(L, L)[0]
-    top_ok = mat.top_within_limit(rc)
+    top_ok = ~beyond_model(mat, rc, r_m)
     tmax = np.full_like(rc, np.nan)
     if top_ok.any():  # T_max depends on r_c alone: once per distinct r_c
         uniq, inv = np.unique(rc[top_ok], return_inverse=True)
@@ -199,7 +200,7 @@ def release_batch(mat, rc, mu, r_m, rtol):
 
     u_hi = np.log(L - 1.0)
     mu_rest = np.full_like(rc, np.nan)
-    top_ok = np.flatnonzero(mat.top_within_limit(rc))  # beyond a material's limit: no pocket
+    top_ok = np.flatnonzero(~beyond_model(mat, rc, r_m))  # beyond the model: no pocket
     if top_ok.size:  # at rest (q = 1) mu_c depends on r_c alone: once per distinct r_c
         first, inv = np.unique(rc[top_ok], return_index=True, return_inverse=True)[1:]
         mu_rest[top_ok] = mu_of(u_hi[top_ok[first]], top_ok[first])[inv.ravel()]

@@ -48,8 +48,10 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
     -------
     dict of ndarray
         ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max`` and ``valid``
-        (False, with ``nan`` values, where ``T_ext >= T_max`` or no realizable
-        fold exists), in the broadcast shape.
+        (False, with ``nan`` values, where ``T_ext >= T_max``, no realizable
+        fold exists or the model does not describe the material at that ``r_c``:
+        beyond its limit, or a limit point; ``T_max`` is then ``nan`` too), in the
+        broadcast shape.
 
     Raises
     ------
@@ -89,7 +91,9 @@ def release_tension_batch(
     -------
     dict of ndarray
         ``r_c, mu_s, T_release, mu_rest, holds, r_h, R_h``: ``holds`` is False
-        where the pocket cannot hold at rest (``T_release = nan``); Hookean states
+        where the pocket cannot hold at rest (``T_release = nan``), and with
+        ``mu_rest = nan`` where the model does not describe the material at that
+        ``r_c`` (beyond its limit, or a limit point); Hookean states
         that hold at rest but are not realizable at release have ``T_release = nan``.
 
     Raises
@@ -157,6 +161,8 @@ def fold_family(
     dict of ndarray
         ``r_h, R_h, mu_c, T_ext, valid`` on about ``n`` states ordered by ``r_h``;
         ``valid`` is the model's flag (Hookean: False where ``R' >= 0`` in region 2).
+        For a material whose edge tension peaks before the fold's end (a limit
+        point, which the solvers refuse), ``T_ext`` here shows the peak.
 
     Examples
     --------
@@ -169,5 +175,5 @@ def fold_family(
     """
     from .equilibrium import _common
 
-    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
+    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material, limit_point=False)
     return solver.fold_family(mat, r_c, r_m, int(n), rtol)

@@ -20,6 +20,7 @@ from ..errors import BeyondLimitError, CtrtError, SolverError
 from ._closed_form import ClosedForm
 from ._general import Shooting
 from .catalog import get_material
+from .limit_point import check_fold_rises
 from .material import Material
 from .state import Equilibrium
 
@@ -31,7 +32,9 @@ def solver_for(mat: Material):
     return SOLVERS[mat.solver]
 
 
-def _common(r_c, r_m, rtol, material):
+def _common(r_c, r_m, rtol, material, limit_point=True):
+    """Checked arguments and the solver; refuses ``r_c`` beyond the material's limit
+    and (``limit_point``) where its edge tension peaks before the fold's end."""
     r_c = check_r_c(r_c)
     r_m = check_r_m(r_m, r_c)
     rtol = check_rtol(rtol)
@@ -42,6 +45,8 @@ def _common(r_c, r_m, rtol, material):
             f"the limit of {mat!r}",
             key="r_c",
         )
+    if limit_point:
+        check_fold_rises(mat, r_c, r_m)
     return r_c, r_m, rtol, mat, solver_for(mat)
 
 

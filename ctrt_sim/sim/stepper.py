@@ -44,6 +44,7 @@ from ..errors import (
     BeyondLimitError,
     CannotHoldError,
     CtrtError,
+    LimitPointError,
     NotRealizableError,
     SolverError,
 )
@@ -163,7 +164,7 @@ class Stepper:
             self._loop()
         except (NotRealizableError, BeyondLimitError) as err:
             res.stop_reason = MODEL_LIMIT
-            res.error = f"{self._stop_where()}: {err}; {_instead(err, self.sc)}"
+            res.error = f"{self._stop_where()}: {err}{_instead(err, self.sc)}"
         except CtrtError as err:
             res.stop_reason = StopReason.ERROR
             res.error = f"solve failed {self._stop_where()}: {err}"
@@ -425,8 +426,11 @@ def _extrapolate(past, T):
 
 
 def _instead(err, scene) -> str:
-    """One line on the limit that stopped the run, as the material declares it."""
-    return f"the limits of {scene.material!r}: {scene.material.limits}"
+    """The limits the material declares, after the error that stopped the run (a limit
+    point's message already says what the model needs)."""
+    if isinstance(err, LimitPointError):
+        return ""
+    return f"; the limits of {scene.material!r}: {scene.material.limits}"
 
 
 def simulate(scene: Scene, n_sub: int = N_SUB) -> Result:

@@ -9,7 +9,8 @@ Every point is solved with the vectorised :func:`ctrt_sim.model.batch.release_te
 - ``holds``: ``mu_c(r_c, T_ext = 0) <= mu_s``; ``T_release`` is where ``mu_c = mu_s``;
 - ``cannot_hold``: ``mu_c`` at rest already exceeds ``mu_s``: the rubber slips at once;
 - ``beyond_limit``: the stretch on the coin ``1/r_c`` is past the material's locking
-  stretch (Gent): no such sheet exists;
+  stretch (Gent): no such sheet exists; or the material's edge tension peaks before
+  the fold vanishes at that ``r_c`` (a limit point, :mod:`ctrt_sim.model.limit_point`);
 - ``not_realizable``: the pocket holds at rest but the state at release is not physical
   (Hookean fold with ``R' >= 0`` in region 2, paper Sect. 2.1.3);
 - ``failed``: the solver gave up (reported, never silently dropped).

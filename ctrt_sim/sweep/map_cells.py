@@ -13,6 +13,7 @@ from ..model import capstan
 from ..model.batch import release_tension_batch, rim_radius_batch
 from ..model.catalog import get_material
 from ..model.equilibrium import release_state, rest_friction
+from ..model.limit_point import beyond_model
 from .map_csv import _csv_row_texts
 
 OUTCOMES = ("holds", "cannot_hold", "beyond_limit", "not_realizable", "failed")
@@ -80,7 +81,7 @@ def release_map(r_c, mu_s, *, material="neo-hookean", r_m: float = 1.2, rtol: fl
     """
     mat = get_material(material)
     R, M = np.meshgrid(np.asarray(r_c, float), np.asarray(mu_s, float))
-    locked = ~mat.top_within_limit(R)
+    locked = beyond_model(mat, R, r_m)
     shape = R.shape
     res = {k: np.full(shape, np.nan) for k in ("T_release", "mu_rest", "r_h", "R_h", "R_rim")}
     outcome = np.full(shape, "beyond_limit", dtype=object)

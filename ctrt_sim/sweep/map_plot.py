@@ -15,11 +15,21 @@ import numpy as np
 
 from ..model.catalog import get_material, label
 from ..output._mpl import blank, wrap
-from .map import PAPER_MU_LATEX_AL, PAPER_RC_RANGE, MapResult
+from .map import PAPER_MU_LATEX_AL, MapResult
+from .map_regions import (
+    DARK,
+    FAILED,
+    GREY,
+    ORANGE,
+    cannot_hold,
+    limit_points,
+    limit_strips,
+    mask_fill,
+    paper_marks,
+)
 
 # what bounds the release tension, where a model bounds it (see the README)
 _PLATEAU = {"neo-hookean": ": release below $T_0/4$ (its plateau at large stretch)"}
-GREY, ORANGE, DARK, FAILED = "#bdbdbd", "#f6c9a3", "#555555", "#ff4d4d"
 STAR = "#ff2fb0"
 DPI = 110  # map.png's resolution
 
@@ -90,62 +100,6 @@ def _label_spots(cs, rc, mus, holds, avoid=(), margin=0.08, apart=0.14):
     return spots
 
 
-def _cannot_hold(ax, rc, mus, d, mat):
-    """Grey below the curve ``mu_s = mu_c(r_c, T_ext = 0)``; the locked strip hatched."""
-    oc = d["outcome"]
-    mu_lo, mu_hi = float(mus.min()), float(mus.max())
-    mu_rest = _column_value(np.where(oc == "beyond_limit", np.nan, d["mu_rest"]))
-    has = np.isfinite(mu_rest)
-    x, y = rc[has], np.clip(mu_rest[has], mu_lo, mu_hi)
-    r_lock = mat.lock_r_c()
-    if r_lock is not None and r_lock > rc.min():  # mu_rest -> infinity at the lock
-        x, y = np.r_[r_lock, x], np.r_[mu_hi, y]
-        ax.axvspan(rc.min(), r_lock, facecolor=DARK, edgecolor="#2b2b2b", hatch="\\\\")
-        ax.text(
-            0.5 * (rc.min() + r_lock),
-            0.5 * (mu_lo + mu_hi),
-            f"no such sheet: stretch $1/r_c$ > {1 / r_lock:.3g}\n"
-            "beyond the locking limit of the rubber",
-            rotation=90,
-            ha="center",
-            va="center",
-            color="white",
-            fontsize=8,
-        )
-    ax.fill_between(x, mu_lo, y, facecolor=GREY, edgecolor="#7a7a7a", hatch="///", lw=0)
-    ax.plot(x, np.where(y > mu_lo, y, np.nan), color="black", lw=1.3)
-
-
-def _paper_marks(ax, rc, mus):
-    """The paper's practical range of stretches and the friction of latex on aluminium."""
-    mu_lo, mu_hi = float(mus.min()), float(mus.max())
-    box = dict(facecolor="white", alpha=0.8, edgecolor="none", pad=1.0)
-    ax.axvspan(*PAPER_RC_RANGE, facecolor="none", edgecolor="#d62728", lw=1.4, ls="--")
-    ax.text(
-        0.5 * sum(PAPER_RC_RANGE),
-        0.975,
-        "paper's range $0.2 < r_c < 0.5$",
-        transform=ax.get_xaxis_transform(),
-        ha="center",
-        va="top",
-        fontsize=8,
-        color="#d62728",
-        bbox=box,
-    )
-    if mu_lo <= PAPER_MU_LATEX_AL <= mu_hi:
-        ax.axhline(PAPER_MU_LATEX_AL, color="#ff7f0e", ls="-.", lw=1.6)
-        ax.text(
-            rc.max() - 0.01 * (rc.max() - rc.min()),
-            PAPER_MU_LATEX_AL + 0.01 * (mu_hi - mu_lo),
-            "latex on aluminium: $\\mu$ up to 1.1",
-            ha="right",
-            va="bottom",
-            fontsize=8,
-            color="#c55a00",
-            bbox=box,
-        )
-
-
 def _axes_labels(ax, k, n, ncol, rc):
     if k + ncol >= n:
         ax.set_xlabel("$r_c$: material radius on the coin's edge (coin radii)")
@@ -167,10 +121,11 @@ def _panel(ax, res, k, levels, ncol, title_y):
     label = res.labels[k]
     d = res.data[label]
     cf = _contours(ax, rc, mus, d, levels, [spec.mark] if spec.mark is not None else [])
-    _mask_fill(ax, rc, mus, d["outcome"] == "not_realizable", ORANGE, "xx")
-    _mask_fill(ax, rc, mus, d["outcome"] == "failed", FAILED, "..")
-    _cannot_hold(ax, rc, mus, d, get_material(model, **params))
-    _paper_marks(ax, rc, mus)
+    mask_fill(ax, rc, mus, d["outcome"] == "not_realizable", ORANGE, "xx")
+    mask_fill(ax, rc, mus, d["outcome"] == "failed", FAILED, "..")
+    limit_strips(ax, rc, limit_points(res, k))
+    cannot_hold(ax, rc, mus, d, get_material(model, **params))
+    paper_marks(ax, rc, mus)
     title = _title(model, params) + _PLATEAU.get(model, "")
     if spec.mark is not None:
         ax.plot(*spec.mark, marker="*", ms=13, mfc=STAR, mec="white", mew=0.8, zorder=5)
@@ -198,6 +153,16 @@ def _legend_handles(res):
                 hatch="xx",
                 label="holds, but the release state is not realizable "
                 "(Hookean fold with $R' \\geq 0$)",
+            )
+        )
+    if any(limit_points(res, k).any() for k in range(len(res.labels))):
+        handles.append(
+            Patch(
+                facecolor=DARK,
+                edgecolor="#2b2b2b",
+                hatch="\\\\",
+                label="beyond the model: the edge tension peaks before the fold vanishes "
+                "(a limit point)",
             )
         )
     if any((d["outcome"] == "failed").any() for d in res.data.values()):
@@ -447,26 +412,3 @@ def _fill_for_contours(T, oc):
             keep = (oc[:, j] == "not_realizable") | (oc[:, j] == "failed")
             T[:, j] = np.where(keep, col[near], col)
     return T
-
-
-def _column_value(a):
-    """The first finite value in each column (``mu_rest`` depends on ``r_c`` alone)."""
-    fin = np.isfinite(a)
-    first = np.argmax(fin, axis=0)
-    v = a[first, np.arange(a.shape[1])]
-    return np.where(fin.any(axis=0), v, np.nan)
-
-
-def _mask_fill(ax, rc, mus, mask, color, hatch):
-    if not mask.any() or min(mask.shape) < 2:
-        return
-    from matplotlib.colors import ListedColormap
-
-    ax.contourf(
-        rc,
-        mus,
-        mask.astype(float),
-        levels=[0.5, 1.5],
-        cmap=ListedColormap([color]),
-        hatches=[hatch],
-    )

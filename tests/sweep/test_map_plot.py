@@ -76,3 +76,22 @@ def test_neo_hookean_panel_states_its_tension_limit(result):
 def test_plot_map_writes_a_png(result, tmp_path):
     plot_map(result, tmp_path / "map.png")
     assert (tmp_path / "map.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    "lo, hi, spot",
+    [
+        (0.1, 0.9, (0.35, "center")),  # the whole range in view
+        (0.35, 0.9, (0.3555, "left")),  # cut by the axis's start, too narrow to centre
+        (0.1, 0.3, (0.25, "center")),  # half the axis: centred on what shows
+        (0.6, 0.9, None),  # none of it shows
+    ],
+)
+def test_the_paper_s_range_label_stays_inside_the_axes(lo, hi, spot):
+    from ctrt_sim.sweep.map_regions import range_label_spot
+
+    got = range_label_spot(lo, hi)
+    if spot is None:
+        assert got is None
+    else:
+        assert got[0] == pytest.approx(spot[0]) and got[1] == spot[1]
