@@ -86,7 +86,7 @@ def paper_marks(ax, rc, mus):
         ax.text(
             rc.max() - 0.01 * (rc.max() - rc.min()),
             PAPER_MU_LATEX_AL + 0.01 * (mu_hi - mu_lo),
-            "latex on aluminium: $\\mu$ up to 1.1",
+            "latex on aluminium: $\\mu \\leq 1.1$",
             ha="right",
             va="bottom",
             fontsize=8,
