@@ -18,6 +18,7 @@ from .errors import (
     NoEquilibriumError,
     NotRealizableError,
     SceneError,
+    SlipsInwardError,
     SolverError,
     WorkerDiedError,
 )
@@ -56,6 +57,7 @@ __all__ = [
     "Result",
     "Scene",
     "SceneError",
+    "SlipsInwardError",
     "SolverError",
     "WorkerDiedError",
     "T_max",

@@ -14,6 +14,8 @@ by its message text.
   - :class:`NotRealizableError`: the state exists in the model but is not
     physical (a Hookean fold with ``R' >= 0`` inside region 2, paper Sect. 2.1.3).
   - :class:`FoldLostError`: region 2 reaches ``R' = 0`` while being integrated.
+  - :class:`SlipsInwardError` (a ``NotRealizableError``): a run whose pocket
+    would slide into the pocket at rest (``mu_c < -mu_s``), which it does not follow.
   - :class:`BeyondLimitError`: a stretch beyond the material's limit (Gent's
     locking stretch).
 
@@ -73,7 +75,10 @@ class NoEquilibriumError(CtrtError):
 
 
 class CannotHoldError(NoEquilibriumError):
-    """The pocket cannot hold even at rest: ``mu_c(r_c, T_ext = 0) > mu_s``.
+    """The pocket cannot hold even at rest: ``|mu_c(r_c, T_ext = 0)| > mu_s``.
+
+    ``mu_rest < 0`` (the tension under the coin's edge above the one on top) means
+    the rubber would slide off the top into the pocket, not over the edge.
 
     Attributes
     ----------
@@ -90,9 +95,15 @@ class CannotHoldError(NoEquilibriumError):
 
     @classmethod
     def at_rest(cls, mu_rest: float, mu_s: float) -> CannotHoldError:
-        """The error for a pocket that needs ``mu_rest > mu_s`` at ``T_ext = 0``."""
+        """The error for a pocket that needs ``|mu_rest| > mu_s`` at ``T_ext = 0``."""
+        why = f"mu_c = {mu_rest:.6g}"
+        if mu_rest < 0:
+            why += (
+                ": the tension under the coin's edge exceeds the one on top, so the rubber "
+                "slides off the top into the pocket"
+            )
         return cls(
-            f"mu_s = {mu_s:g}: the pocket cannot hold even at rest (mu_c = {mu_rest:.6g})",
+            f"mu_s = {mu_s:g}: the pocket cannot hold even at rest ({why})",
             mu_rest=mu_rest,
             mu_s=mu_s,
             key="mu_s",
@@ -101,6 +112,13 @@ class CannotHoldError(NoEquilibriumError):
 
 class NotRealizableError(NoEquilibriumError):
     """The model has a state there, but it is not physically realizable."""
+
+
+class SlipsInwardError(NotRealizableError):
+    """Friction cannot hold the pocket at rest because the tension under the coin's edge
+    exceeds the one on top (``mu_c < -mu_s``): the rubber would slide off the top into
+    the pocket (``r_c`` falling), which the model does not follow (it follows slip onto
+    the top only). A run stops there; a release or a map says "cannot hold"."""
 
 
 class FoldLostError(NoEquilibriumError):

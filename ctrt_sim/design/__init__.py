@@ -13,7 +13,11 @@ stretch ``r_c`` searched, estimates
   release, ``T_ext 2 pi R(r_m) R_c`` (N), and the edge tension (N/m);
 - ``ejects``: the share of releases whose first slip ends in ejection (not a re-stick or
   creep) for the sampled ``mu_k``;
-- ``variance_share``: which input drives the spread of the pull.
+- ``variance_share``: which input drives the spread of the pull;
+- ``beyond_model``: True where the model has no answer at that stretch (a strongly
+  softening material of the user's: its edge tension peaks before the fold vanishes, or
+  ``mu_c`` at rest is negative); the entry's ``note`` says which, and its ``p_hold`` and
+  ``p_ok`` are 0 (no sample counts as working there).
 
 The method (:mod:`ctrt_sim.design.tables`, :mod:`ctrt_sim.design.compute`): per stretch
 one batch solve over a grid in ``mu_s`` and a spline with a checked error bound, not one

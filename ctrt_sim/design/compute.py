@@ -106,6 +106,7 @@ def evaluate(st, smp: dict, d) -> dict:
         "stretch": 1.0 / st.r_c,
         "circle_diameter_mm": 2.0 * st.r_c * d.coin_radius_mm,
         "mu_rest": None if st.locked else st.mu_rest,
+        "beyond_model": bool(st.beyond),
         "p_hold": n_hold / n,
         "p_release": int(under.sum()) / n_hold if n_hold else None,
         "p_ok": int(ok.sum()) / n,
@@ -120,8 +121,8 @@ def evaluate(st, smp: dict, d) -> dict:
 
 
 def _note(st, n_hold, real) -> str:
-    if st.limit_point:
-        return "the edge tension peaks before the fold vanishes (a limit point): beyond the model"
+    if st.beyond:
+        return st.beyond
     if st.locked:
         return "beyond the material's locking stretch: no such sheet"
     if n_hold == 0:

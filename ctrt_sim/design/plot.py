@@ -16,6 +16,7 @@ SHARE_LABELS = {
 }
 SHARE_COLORS = ("#8c564b", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd")
 WINDOW = dict(color="#2ca02c", alpha=0.13, lw=0)
+BEYOND = dict(facecolor="#555555", edgecolor="#2b2b2b", alpha=0.35, hatch="\\\\", lw=0)
 
 
 def _col(rows, key, sub=None):
@@ -36,16 +37,34 @@ def _shade(ax, res, label="recommended window"):
     ax.axvline(rec["r_c"], color="#2ca02c", lw=1.4, ls="-")
 
 
+def _beyond(ax, res, label=None):
+    """Dark, hatched, where the model has no answer (``beyond_model``): a softening
+    material's limit point, or ``mu_c < 0`` at rest; the notes say which."""
+    rows = res.stretches
+    step = np.diff([r["r_c"] for r in rows]).min() / 2 if len(rows) > 1 else 0.01
+    for r in rows:
+        if r.get("beyond_model"):
+            ax.axvspan(r["r_c"] - step, r["r_c"] + step, **BEYOND, label=label)
+            label = None
+
+
+def _answered(rows, key):
+    """``_col`` with ``nan`` where the model has no answer (not drawn as a probability)."""
+    v = _col(rows, key)
+    return np.where([bool(r.get("beyond_model")) for r in rows], np.nan, v)
+
+
 def _probabilities(ax, res, rc):
     rows, d = res.stretches, res.design
     _shade(ax, res)
+    _beyond(ax, res, label="beyond the model: no answer (the notes in design.json say why)")
     ok = "P(ok): holds and releases under" + f" {d.max_pull_N:g} N"
     ok += f", above {d.min_pull_N:g} N" if d.min_pull_N else ""
-    ax.plot(rc, _col(rows, "p_ok"), color="black", lw=3.0, label=ok)
-    ax.plot(rc, _col(rows, "p_hold"), color="#1f77b4", lw=1.8, label="P(holds at rest)")
+    ax.plot(rc, _answered(rows, "p_ok"), color="black", lw=3.0, label=ok)
+    ax.plot(rc, _answered(rows, "p_hold"), color="#1f77b4", lw=1.8, label="P(holds at rest)")
     ax.plot(
         rc,
-        _col(rows, "p_release"),
+        _answered(rows, "p_release"),
         color="#ff7f0e",
         lw=1.8,
         ls="--",
@@ -67,6 +86,7 @@ def _probabilities(ax, res, rc):
 def _pulls(ax, res, rc):
     rows, d = res.stretches, res.design
     _shade(ax, res)
+    _beyond(ax, res)
     p05, p25, p50 = (
         _col(rows, "pull_N", "p05"),
         _col(rows, "pull_N", "p25"),
@@ -91,6 +111,7 @@ def _pulls(ax, res, rc):
 def _shares(ax, res, rc):
     rows = res.stretches
     _shade(ax, res, label=None)
+    _beyond(ax, res)
     keys = [k for k in SHARE_LABELS if np.nanmax(_col(rows, "variance_share", k), initial=0) > 1e-6]
     if not keys:
         ax.text(

@@ -45,6 +45,11 @@ TOL = 1e-4  # relative error allowed in T_release and the pull
 MAX_REFINE = 3  # grid halvings at most (then the bound found is reported as it is)
 EDGE_ROUNDS, EDGE_POINTS = 3, 8  # bracketing of the model's limit
 EJECT_EVERY = 8  # ejection rule kept at every 8th grid point (9 points on the first grid)
+BEYOND_PEAK = "the edge tension peaks before the fold vanishes (a limit point): beyond the model"
+BEYOND_INWARD = (
+    "mu_c at rest is negative (the tension under the coin's edge exceeds the one on top): "
+    "beyond what the design covers"
+)
 RHO_CAP = 1.0 + 1e-6  # rho above 1: ejects for every mu_k <= mu_s
 N_TMAX = 400  # T_max(r_c) tabulated for where the fold vanishes
 
@@ -60,11 +65,13 @@ class Stretch:
     mu_rest : float
         ``mu_c`` at rest (nan when ``locked``): the pocket holds iff ``mu_s >= mu_rest``.
     locked : bool
-        Beyond the material's locking stretch (no such sheet), or ``limit_point``.
-    limit_point : bool
-        The material's edge tension peaks before the fold vanishes at this ``r_c``: a
-        snap the model does not describe (a softening material; see
-        :class:`ctrt_sim.LimitPointError`).
+        Beyond the material's locking stretch (no such sheet), or ``beyond``.
+    beyond : str
+        Why the model has no answer at this ``r_c`` ("" where it has one): the
+        material's edge tension peaks before the fold vanishes (a limit point, see
+        :class:`ctrt_sim.LimitPointError`), or ``mu_c`` at rest is negative (the
+        tension under the coin's edge above the one on top), which this design does
+        not cover. Both only for strongly softening materials of the user's.
     s, T, R_rim : ndarray
         The grid in ``s = sqrt(mu_s - mu_rest)``, ``T_release`` and ``R(r_m)`` there
         (realizable points only).
@@ -79,7 +86,7 @@ class Stretch:
     r_c: float
     mu_rest: float = math.nan
     locked: bool = False
-    limit_point: bool = False
+    beyond: str = ""
     s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     T: np.ndarray = field(default_factory=lambda: np.zeros(0))
     R_rim: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -126,9 +133,10 @@ def _rests(r_cs, material, r_m, rtol) -> list[Stretch]:
         d = equilibrium_batch(r[free], 0.0, material=material, r_m=r_m, rtol=rtol)
         mu[free] = np.where(d["valid"], d["mu_c"], np.nan)
         rim[free] = rim_radius_batch(d["r_h"], d["R_h"], material=material, r_m=r_m, rtol=rtol)
+    beyond = np.where(peak, BEYOND_PEAK, np.where(mu < 0, BEYOND_INWARD, "")).tolist()
     return [
-        Stretch(float(x), mu_rest=float(m), rim_rest=float(R), locked=not f, limit_point=bool(p))
-        for x, m, R, f, p in zip(r, mu, rim, free.tolist(), peak.tolist(), strict=True)
+        Stretch(float(x), mu_rest=float(m), rim_rest=float(R), locked=bool(b) or not f, beyond=b)
+        for x, m, R, f, b in zip(r, mu, rim, free.tolist(), beyond, strict=True)
     ]
 
 

@@ -18,6 +18,7 @@ from ..errors import (
 )
 from . import hookean as hk
 from ._roots import EPS, brent, illinois
+from .capstan import holds_at_rest
 from .state import make_state
 
 NOT_REALIZABLE = (
@@ -88,7 +89,7 @@ class ClosedForm:
     def at_release(self, mat, r_c, mu_s, r_m, rtol):
         r_h0 = self.check_rim(mat, r_c, r_m, rtol)
         mu0 = hk.mu_c(r_c, r_h0)
-        if mu0 > mu_s:
+        if not holds_at_rest(mu0, mu_s):
             raise CannotHoldError.at_rest(mu0, mu_s)
         if mu0 == mu_s:
             return self.state(mat, r_c, r_h0, r_m, 0.0, rtol)
@@ -187,7 +188,7 @@ class ClosedForm:
             out["R_h"] = np.where(ok, hk.hole_radius_vec(rc, r_h), np.nan)
         # holds: the pocket holds at rest; T_release is nan where, although it holds,
         # the Hookean release state is not realizable (r_c < 1/3 near T_max)
-        out.update(r_c=rc, mu_s=mu, holds=mu0 <= mu)
+        out.update(r_c=rc, mu_s=mu, holds=holds_at_rest(mu0, mu))
         return out
 
     def batch_rim_radius(self, mat, rh, Rh, r_m, rtol):

@@ -351,7 +351,8 @@ def solve(
                 if h_try < UNDERFLOW * max(1.0, abs(t)):
                     if failure is not None:
                         raise failure
-                    raise SolverError(f"integrator: step size underflow at t = {t:.6g}, y = {y}")
+                    at = ", ".join(f"{v:.4g}" for v in y)
+                    raise SolverError(f"integrator: step size underflow at t = {t:.6g}, y = ({at})")
         ys.append(y)
     nfev = 1 + N_STAGES * steps
     _COUNTS["rhs_evaluations"] += nfev

@@ -32,8 +32,8 @@ from . import _general_batch as gb
 from . import shooting as sh
 from ._qroot import Curve, QRoot
 from ._roots import brent
+from .capstan import holds_at_rest, top_tension
 from .capstan import mu_c as capstan_mu_c
-from .capstan import top_tension
 from .limit_point import MatKey
 from .limit_point import clear_cache as clear_limit_points
 from .material import radial_tension
@@ -216,7 +216,7 @@ class Shooting:
         mu_of = self._mu_of_u(mat, r_c, rtol, last)
         u_hi = math.log(L - 1.0)
         mu0 = mu_of(u_hi)
-        if mu0 > mu_s:
+        if not holds_at_rest(mu0, mu_s):
             raise CannotHoldError.at_rest(mu0, mu_s)
         if mu0 == mu_s:
             return self.state(mat, r_c, 1.0, r_m, rtol, T_ext=0.0, pre=last[u_hi])

@@ -18,9 +18,9 @@ import numpy as np
 
 from . import shooting as sh
 from ._roots import illinois
+from .capstan import holds_at_rest, top_tension
 from .capstan import mu_c as capstan_mu_c
-from .capstan import top_tension
-from .limit_point import beyond_model
+from .limit_point import beyond_model, peaks_early
 from .material import radial_tension
 
 Z_FAR = math.log(1e-15)  # a fold 1e-15 from vanishing: the far end of the q bracket
@@ -145,7 +145,7 @@ def equilibrium_batch(mat, rc, T, r_m, rtol):
     """Arrays ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max, valid`` (flat)."""
     L = 1.0 / rc
     W1_top = mat.derivs(L, L)[0]
-    top_ok = ~beyond_model(mat, rc, r_m)
+    top_ok = mat.top_within_limit(rc)
     tmax = np.full_like(rc, np.nan)
     if top_ok.any():  # T_max depends on r_c alone: once per distinct r_c
         uniq, inv = np.unique(rc[top_ok], return_inverse=True)
@@ -170,6 +170,8 @@ def equilibrium_batch(mat, rc, T, r_m, rtol):
     r_h = rc * np.exp(tau_c)
     mu = capstan_mu_c(W1_top, N_c)
     valid = ok & np.isfinite(mu) & (N_c > 0) & (r_h < r_m)
+    # a limit point: T_max is not the fold end's; the states below that are still right
+    tmax = np.where(peaks_early(mat, rc, r_m), np.nan, tmax)
     nan = np.nan
     return dict(
         r_c=rc,
@@ -204,7 +206,7 @@ def release_batch(mat, rc, mu, r_m, rtol):
     if top_ok.size:  # at rest (q = 1) mu_c depends on r_c alone: once per distinct r_c
         first, inv = np.unique(rc[top_ok], return_index=True, return_inverse=True)[1:]
         mu_rest[top_ok] = mu_of(u_hi[top_ok[first]], top_ok[first])[inv.ravel()]
-    holds = mu_rest <= mu
+    holds = holds_at_rest(mu_rest, mu)
     # bracket: mu_c ~ -(u)/pi + c near the corner, so step u down until mu_c > mu_s
     u_lo = u_hi - 5.0
     f_lo = np.full_like(rc, np.nan)

@@ -12,9 +12,20 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import check_r_m, check_rtol
-from ..errors import InputError
+from ..errors import InputError, SolverError
 from .catalog import get_material
-from .equilibrium import solver_for
+from .equilibrium import HINT, solver_for
+
+
+def _solve(call, mat, rc):
+    """``call()``; a :class:`SolverError` of the shared-step integrator (one element can
+    stop the whole batch) says for which ``r_c`` and material, and what may help."""
+    try:
+        return call()
+    except SolverError as e:
+        lo, hi = float(np.min(rc)), float(np.max(rc))
+        where = f"r_c = {lo:g}" if lo == hi else f"r_c in [{lo:g}, {hi:g}]"
+        raise SolverError(f"{where}, {mat!r}: {e}; {HINT}", key="r_c") from None
 
 
 def _inputs(material, r_m, rtol, r_c, x, name):
@@ -49,9 +60,10 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
     dict of ndarray
         ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max`` and ``valid``
         (False, with ``nan`` values, where ``T_ext >= T_max``, no realizable
-        fold exists or the model does not describe the material at that ``r_c``:
-        beyond its limit, or a limit point; ``T_max`` is then ``nan`` too), in the
-        broadcast shape.
+        fold exists or the stretch is beyond the material's limit), in the
+        broadcast shape. Where the material's edge tension peaks before the fold
+        vanishes (a limit point, :class:`ctrt_sim.LimitPointError`) ``T_max`` is
+        ``nan``, and only states below the fold end's tension are solved.
 
     Raises
     ------
@@ -66,7 +78,8 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
     [0.2149 0.4162 0.6793]
     """
     mat, r_m, rtol, rc, T, shape = _inputs(material, r_m, rtol, r_c, T_ext, "T_ext")
-    out = solver_for(mat).batch_equilibrium(mat, rc, T, r_m, rtol)
+    solver = solver_for(mat)
+    out = _solve(lambda: solver.batch_equilibrium(mat, rc, T, r_m, rtol), mat, rc)
     return {k: v.reshape(shape) for k, v in out.items()}
 
 
@@ -109,7 +122,8 @@ def release_tension_batch(
     [0.1934 0.1418] [ True  True]
     """
     mat, r_m, rtol, rc, mu, shape = _inputs(material, r_m, rtol, r_c, mu_s, "mu_s")
-    out = solver_for(mat).batch_release(mat, rc, mu, r_m, rtol)
+    solver = solver_for(mat)
+    out = _solve(lambda: solver.batch_release(mat, rc, mu, r_m, rtol), mat, rc)
     return {k: v.reshape(shape) for k, v in out.items()}
 
 
@@ -175,5 +189,5 @@ def fold_family(
     """
     from .equilibrium import _common
 
-    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material, limit_point=False)
-    return solver.fold_family(mat, r_c, r_m, int(n), rtol)
+    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
+    return _solve(lambda: solver.fold_family(mat, r_c, r_m, int(n), rtol), mat, r_c)

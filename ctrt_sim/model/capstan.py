@@ -7,6 +7,11 @@ Euler's capstan equation (Eq. 16) says the rubber sticks while
 
     mu_c = (1/pi) ln(T_top / T_bottom) <= mu        (Eqs. 18, 25).
 
+Friction holds either way: where ``T_bottom > T_top`` (``mu_c < 0``, a strongly
+softening material of the user's at strong stretch; never a shipped one) the rubber
+sticks while ``-mu_c <= mu``, and would otherwise slide off the top into the pocket
+(``r_c`` falling), which the model does not follow (:func:`holds_at_rest`).
+
 Tensions are per unit deformed length in ``T0 = 4 G h0``; every formula here
 takes floats or numpy arrays.
 """
@@ -36,6 +41,27 @@ def mu_c(T_top, T_bottom):
     T_top, T_bottom = np.asarray(T_top, dtype=float), np.asarray(T_bottom, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(T_bottom > 0, np.log(T_top / T_bottom) / math.pi, np.inf)
+
+
+def holds_at_rest(mu_rest, mu_s):
+    """Whether friction holds the pocket at rest: ``|mu_c(T_ext = 0)| <= mu_s``.
+
+    ``mu_c`` rises with ``T_ext`` from ``mu_rest`` to ``mu_s`` at the release, so a
+    pocket held at rest stays held until then (Eq. 17 each way round the edge).
+
+    Parameters
+    ----------
+    mu_rest : float or ndarray
+        ``mu_c`` at rest.
+    mu_s : float or ndarray
+        The static friction coefficient.
+
+    Returns
+    -------
+    bool or ndarray of bool
+        False where ``mu_rest`` is ``nan``.
+    """
+    return abs(mu_rest) <= mu_s
 
 
 def slip_force(T_top, T_bottom, mu_k):

@@ -16,7 +16,7 @@ dispatch.
 from __future__ import annotations
 
 from .._checks import check_r_c, check_r_m, check_rtol, number
-from ..errors import BeyondLimitError, CtrtError, SolverError
+from ..errors import BeyondLimitError, CtrtError, NoEquilibriumError, SolverError
 from ._closed_form import ClosedForm
 from ._general import Shooting
 from .catalog import get_material
@@ -32,9 +32,10 @@ def solver_for(mat: Material):
     return SOLVERS[mat.solver]
 
 
-def _common(r_c, r_m, rtol, material, limit_point=True):
+def _common(r_c, r_m, rtol, material, limit_point=False):
     """Checked arguments and the solver; refuses ``r_c`` beyond the material's limit
-    and (``limit_point``) where its edge tension peaks before the fold's end."""
+    and (``limit_point``) where its edge tension peaks before the fold's end
+    (:mod:`ctrt_sim.model.limit_point`)."""
     r_c = check_r_c(r_c)
     r_m = check_r_m(r_m, r_c)
     rtol = check_rtol(rtol)
@@ -50,10 +51,22 @@ def _common(r_c, r_m, rtol, material, limit_point=True):
     return r_c, r_m, rtol, mat, solver_for(mat)
 
 
-def _guard(fn):
-    """Turn integrator failures into typed errors (never a raw traceback)."""
+HINT = (
+    "the sheet's equations became too stiff to integrate here (a strongly softening "
+    "material at strong stretch, or one near its locking stretch): a weaker stretch, a "
+    "larger r_c, may work"
+)
+
+
+def _guard(fn, r_c=None, mat=None):
+    """Turn integrator failures into typed errors (never a raw traceback); a
+    :class:`SolverError` says at which ``r_c``, for which material, and what may help."""
     try:
         return fn()
+    except SolverError as e:
+        if r_c is None:
+            raise
+        raise SolverError(f"r_c = {r_c:g}, {mat!r}: {e}; {HINT}", key="r_c") from None
     except CtrtError:
         raise
     except (ZeroDivisionError, OverflowError, ValueError) as e:
@@ -94,8 +107,8 @@ def T_max(r_c: float, *, material="neo-hookean", r_m: float = 1.2, rtol: float =
     >>> round(cs.T_max(0.4), 4)  # the largest edge tension a fold at r_c = 0.4 carries (T0)
     0.1772
     """
-    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
-    return _guard(lambda: solver.T_max(mat, r_c, r_m, rtol))
+    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material, limit_point=True)
+    return _guard(lambda: solver.T_max(mat, r_c, r_m, rtol), r_c, mat)
 
 
 def equilibrium(
@@ -161,7 +174,14 @@ def equilibrium(
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
     T_ext = number("T_ext", T_ext, 0.0, None, lo_open=False)
     kw = {} if warm is None or mat.solver != "shooting" else {"warm": warm}
-    return _guard(lambda: solver.at_tension(mat, r_c, T_ext, r_m, rtol, q_guess, **kw))
+    try:
+        return _guard(
+            lambda: solver.at_tension(mat, r_c, T_ext, r_m, rtol, q_guess, **kw), r_c, mat
+        )
+    except NoEquilibriumError as err:
+        if type(err) is NoEquilibriumError:  # at or above the fold end's tension: a fold
+            check_fold_rises(mat, r_c, r_m)  # may still hold there if T_ext peaks before
+        raise
 
 
 def equilibrium_at_hole(
@@ -195,9 +215,9 @@ def equilibrium_at_hole(
     >>> round(cs.equilibrium_at_hole(0.5, 0.6, material="hookean").mu_c, 3)  # paper: 0.804
     0.804
     """
-    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
+    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material, limit_point=True)
     r_h = number("r_h", r_h, r_c, r_m)
-    return _guard(lambda: solver.at_hole(mat, r_c, r_h, r_m, rtol))
+    return _guard(lambda: solver.at_hole(mat, r_c, r_h, r_m, rtol), r_c, mat)
 
 
 def release_tension(
@@ -269,9 +289,9 @@ def release_state(
     >>> print(round(s.T_ext, 4), round(s.mu_c, 4))
     0.1418 0.6
     """
-    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
+    r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material, limit_point=True)
     mu_s = number("mu_s", mu_s, 0.0, None, lo_open=False)
-    return _guard(lambda: solver.at_release(mat, r_c, mu_s, r_m, rtol))
+    return _guard(lambda: solver.at_release(mat, r_c, mu_s, r_m, rtol), r_c, mat)
 
 
 def rest_friction(
@@ -298,7 +318,7 @@ def rest_friction(
     0.3125
     """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material)
-    return _guard(lambda: solver.mu_rest(mat, r_c, r_m, rtol))
+    return _guard(lambda: solver.mu_rest(mat, r_c, r_m, rtol), r_c, mat)
 
 
 def state_from_q(

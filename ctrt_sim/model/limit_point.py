@@ -5,7 +5,12 @@ where region 2 vanishes; that assumes the edge tension ``T_ext(q)`` rises all th
 way there. A softening material can instead have a limit point: ``T_ext`` peaks at
 some ``q < 1/r_c`` and falls towards the end, so the sheet snaps at the peak, above
 the ``T_max`` the fold's end gives, and tensions between the two have two folds.
-The model does not describe that, so such states are refused, never reported.
+The model does not describe that, so what depends on it is refused, never reported:
+``T_max`` there, a tension at or above the fold end's (where the solvers would say no
+fold exists), the release state and a state given by its hole (which may lie past the
+peak). A state below the fold end's tension is still right (it lies on the rising
+branch, the only one at that tension) and is solved as usual, so a push pays for the
+check only where it reaches those.
 
 The check compares ``T_ext`` at one probe near the end, ``q = 1/r_c - u (1/r_c - 1)``
 with ``u = PROBE_U``, against ``T_ext`` at the end (both integrated to
@@ -19,6 +24,7 @@ the tests check it); every other material is, once per ``(material, r_c, r_m)``.
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 
@@ -30,6 +36,7 @@ PROBE_U = 1e-2  # the probe's distance from the fold's end, as a fraction of 1/r
 PROBE_RTOL = 1e-9  # both tensions are integrated this tightly
 PEAK_MARGIN = 1e-6  # a probe this much (relative) above the end's tension is a peak
 CHECKS_KEPT = 4096  # (material, r_c, r_m) verdicts kept
+SCALAR_MAX = 8  # a batch with at most this many distinct r_c is checked one by one (cached)
 
 
 class MatKey:
@@ -89,6 +96,20 @@ def tensions(mat, r_c, r_m):
     return T_probe, T_end
 
 
+def _tensions_one(mat, r_c: float, r_m: float):
+    """:func:`tensions` at one ``r_c``, by the scalar integrators (floats)."""
+    L = 1.0 / r_c
+    q = L - PROBE_U * (L - 1.0)
+    _, tau, _, _ = sh.region2(mat, q, r_c, PROBE_RTOL)
+    r_h = r_c * math.exp(tau)
+    if not r_h < r_m:
+        return math.nan, math.nan
+    a, b, _ = sh.region3(mat, q, math.log(r_m / r_h), PROBE_RTOL)
+    T_probe = mat.T_radial(a, b)
+    a, b, _ = sh.region3(mat, L, math.log(r_m / r_c), PROBE_RTOL)
+    return T_probe, mat.T_radial(a, b)
+
+
 def peaks_early(mat, r_c, r_m: float):
     """Where ``T_ext`` peaks before the fold's end.
 
@@ -115,6 +136,11 @@ def peaks_early(mat, r_c, r_m: float):
     ok = np.asarray(mat.top_within_limit(rc), bool) & np.ones(rc.shape, bool)
     uniq, inv = np.unique(rc[ok], return_inverse=True)
     if not uniq.size:
+        return out
+    if uniq.size <= SCALAR_MAX:  # few: one by one, in the scalar path's cache
+        key = MatKey(mat)
+        peak = np.array([_verdict(key, float(x), float(r_m)) is not None for x in uniq])
+        out[ok] = peak[inv.ravel()]
         return out
     try:
         T_probe, T_end = tensions(mat, uniq, r_m)
@@ -154,8 +180,8 @@ def beyond_model(mat, r_c, r_m: float):
 def _verdict(key: MatKey, r_c: float, r_m: float):
     """``None``, or the message of the :class:`LimitPointError` at ``(r_c, r_m)``."""
     try:
-        (T_probe,), (T_end,) = tensions(key.mat, [r_c], r_m)
-    except CtrtError:
+        T_probe, T_end = _tensions_one(key.mat, r_c, r_m)
+    except (CtrtError, ArithmeticError):
         return None
     if not T_probe > T_end * (1.0 + PEAK_MARGIN):
         return None
@@ -163,10 +189,10 @@ def _verdict(key: MatKey, r_c: float, r_m: float):
     q = q_end - PROBE_U * (q_end - 1.0)
     return (
         f"r_c = {r_c:g}: with {key.mat!r} the edge tension peaks before the fold vanishes "
-        f"(T_ext = {T_probe:.6g} T0 at R_h/r_h = {q:.6g}, above {T_end:.6g} T0 at the "
-        f"fold's end, R_h/r_h = {q_end:.6g}): a limit point, where the sheet snaps at a "
-        "tension the model's T_max does not give; the solvers need T_ext to rise until "
-        "the fold vanishes"
+        f"(a limit point: T_ext = {T_probe:.6g} T0 at R_h/r_h = {q:.6g}, above "
+        f"{T_end:.6g} T0 where the fold vanishes, at {q_end:.6g}), so the sheet would snap "
+        "at a tension the model's T_max does not give; the model needs T_ext to rise "
+        "until the fold vanishes (for a softening sheet: a weaker stretch, a larger r_c)"
     )
 
 

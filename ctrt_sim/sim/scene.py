@@ -16,8 +16,9 @@ from pathlib import Path
 from .._checks import R_M_DEFAULT, fmt, suggest
 from ..errors import CtrtError, SceneError
 from ..model import capstan
-from ..model.catalog import DEFAULT, material_class, parse_material
+from ..model.catalog import DEFAULT, get_material, material_class, parse_material
 from ..model.equilibrium import equilibrium
+from ..model.limit_point import check_fold_rises
 from ..model.material import Material
 from ._schema import (
     MAX_OUTPUT_STEPS,
@@ -281,9 +282,11 @@ def _units(vals):
 
 
 def _check_holds_a_fold(source, r_c, r_m, material, rtol):
-    """The sheet must hold a fold at rest: rim beyond the hole, top within the limit."""
+    """The sheet must hold a fold at rest: rim beyond the hole, top within the limit; and
+    the model must describe its release: no limit point at ``r_c``."""
     try:
         equilibrium(r_c, 0.0, material=material, r_m=r_m, rtol=max(rtol, 1e-6))
+        check_fold_rises(get_material(material), r_c, r_m)
     except CtrtError as e:
         key = "sheet.r_m" if e.key == "r_m" else "sheet.r_c"
         val = r_m if key == "sheet.r_m" else r_c

@@ -46,6 +46,7 @@ from ..errors import (
     CtrtError,
     LimitPointError,
     NotRealizableError,
+    SlipsInwardError,
     SolverError,
 )
 from ..model import capstan
@@ -212,7 +213,12 @@ class Stepper:
         at rest; a limit when the state at release is not realizable (the run stops there)."""
         try:
             return self.sheet.release(r_c, self.sc.mu_s), None
-        except CannotHoldError:
+        except CannotHoldError as err:
+            if err.mu_rest < 0:  # it would slide into the pocket: r_c falls, not followed
+                raise SlipsInwardError(
+                    f"{err}; the model follows the rubber slipping onto the coin's top "
+                    "(r_c rising) only"
+                ) from None
             return None, None
         except NotRealizableError:
             return math.inf, self.sheet.valid_limit(r_c)
@@ -428,7 +434,7 @@ def _extrapolate(past, T):
 def _instead(err, scene) -> str:
     """The limits the material declares, after the error that stopped the run (a limit
     point's message already says what the model needs)."""
-    if isinstance(err, LimitPointError):
+    if isinstance(err, (LimitPointError, SlipsInwardError)):
         return ""
     return f"; the limits of {scene.material!r}: {scene.material.limits}"
 

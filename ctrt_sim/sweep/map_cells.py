@@ -55,7 +55,7 @@ def _scalar_point(rc, mu, mat, r_m, rtol):
         one["T_release"][0], one["r_h"][0], one["R_h"][0] = s.T_ext, s.r_h, s.R_h
         one["holds"][0] = True
     except NoEquilibriumError:
-        one["holds"][0] = bool(one["mu_rest"][0] <= mu)
+        one["holds"][0] = bool(capstan.holds_at_rest(one["mu_rest"][0], mu))
     except CtrtError:
         one["failed"][0] = True
     return one
@@ -91,7 +91,7 @@ def release_map(r_c, mu_s, *, material="neo-hookean", r_m: float = 1.2, rtol: fl
         for k in ("T_release", "mu_rest", "r_h", "R_h"):
             res[k][free] = b[k]
         T = b["T_release"]
-        holds_at_rest = b["mu_rest"] <= b["mu_s"]
+        holds_at_rest = capstan.holds_at_rest(b["mu_rest"], b["mu_s"])
         oc = np.where(
             b["failed"],
             "failed",

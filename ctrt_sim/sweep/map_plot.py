@@ -137,6 +137,14 @@ def _panel(ax, res, k, levels, ncol, title_y):
     return cf
 
 
+def _rest_curve_label(res) -> str:
+    """The rest curve's legend: ``|mu_c|`` where some ``mu_c`` at rest is negative (the
+    tension under the coin's edge above the one on top: friction holds the other way)."""
+    if any(np.nanmin(d["mu_rest"], initial=0.0) < 0 for d in res.data.values()):
+        return "$\\mu_s = |\\mu_c|$ at rest"
+    return "$\\mu_s = \\mu_c$ at rest"
+
+
 def _legend_handles(res):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -144,7 +152,7 @@ def _legend_handles(res):
     spec = res.spec
     handles = [
         Patch(facecolor=GREY, edgecolor="#7a7a7a", hatch="///", label="cannot hold at rest"),
-        Line2D([], [], color="black", lw=1.3, label="$\\mu_s = \\mu_c$ at rest"),
+        Line2D([], [], color="black", lw=1.3, label=_rest_curve_label(res)),
     ]
     if any((d["outcome"] == "not_realizable").any() for d in res.data.values()):
         handles.append(

@@ -18,7 +18,7 @@ GREY, ORANGE, DARK, FAILED = "#bdbdbd", "#f6c9a3", "#555555", "#ff4d4d"
 
 
 def cannot_hold(ax, rc, mus, d, mat):
-    """Grey below the curve ``mu_s = mu_c(r_c, T_ext = 0)``; the locked strip hatched.
+    """Grey below the curve ``mu_s = |mu_c(r_c, T_ext = 0)|``; the locked strip hatched.
 
     Parameters
     ----------
@@ -33,7 +33,8 @@ def cannot_hold(ax, rc, mus, d, mat):
     """
     oc = d["outcome"]
     mu_lo, mu_hi = float(mus.min()), float(mus.max())
-    mu_rest = column_value(np.where(oc == "beyond_limit", np.nan, d["mu_rest"]))
+    # |mu_c| at rest: friction holds either way round the edge
+    mu_rest = np.abs(column_value(np.where(oc == "beyond_limit", np.nan, d["mu_rest"])))
     has = np.isfinite(mu_rest)
     x, y = rc[has], np.clip(mu_rest[has], mu_lo, mu_hi)
     r_lock = mat.lock_r_c()

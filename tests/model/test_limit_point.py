@@ -11,47 +11,13 @@ import math
 
 import numpy as np
 import pytest
+from softening_materials import DESIGN, Ogden1, SoftLog
 
 import ctrt_sim as cs
 from ctrt_sim.model import catalog
 from ctrt_sim.model import limit_point as lp
 from ctrt_sim.model import shooting as sh
 from ctrt_sim.model.materials import SHIPPED
-
-
-class SoftLog(cs.InvariantMaterial):
-    """W = (A/2) ln(1 + (I1 - 3)/A): softens at strong stretch (neo-Hookean at small)."""
-
-    name = "softlog-test"
-    parameters = (cs.Parameter("A", default=1.0, low=0.0, low_open=True, meaning="softening"),)
-
-    def psi(self, I1, I2):
-        return 0.5 * self.A * np.log(1.0 + (I1 - 3.0) / self.A)
-
-    def psi_derivs(self, I1, I2):
-        d = 1.0 + (I1 - 3.0) / self.A
-        return 0.5 / d, 0.0, -0.5 / (self.A * d * d), 0.0, 0.0
-
-
-class Ogden1(cs.Material):
-    """One-term Ogden with any alpha > 0 (as a user would declare it)."""
-
-    name = "ogden-any-test"
-    parameters = (cs.Parameter("alpha", default=2.0, low=0.0, low_open=True, meaning="exponent"),)
-
-    def W(self, a, b):
-        al = self.alpha
-        return 2.0 / al**2 * (a**al + b**al + (a * b) ** -al - 3.0)
-
-    def derivs(self, a, b):
-        al, p = self.alpha, 2.0 / self.alpha
-        c = (a * b) ** -al
-        return (
-            p * (a ** (al - 1.0) - c / a),
-            p * (b ** (al - 1.0) - c / b),
-            p * ((al - 1.0) * a ** (al - 2.0) + (al + 1.0) * c / (a * a)),
-            2.0 * c / (a * b),
-        )
 
 
 @pytest.fixture
@@ -94,20 +60,34 @@ def test_the_probe_finds_the_limit_points_the_whole_family_shows(users, spec, r_
     assert bool(lp.peaks_early(mat, [r_c], 1.2)[0]) is peaks
 
 
-def test_every_solve_at_a_limit_point_refuses_with_the_key(users):
+def test_what_depends_on_the_peak_is_refused_with_the_key(users):
     mat = cs.get_material("softlog-test(A=1)")
+    T_end = float(lp.tensions(mat, [0.48], 1.2)[1][0])  # the fold end's tension
     for call in (
-        lambda: cs.T_max(0.45, material=mat),
-        lambda: cs.equilibrium(0.45, 0.01, material=mat),
-        lambda: cs.release_tension(0.45, 0.8, material=mat),
-        lambda: cs.rest_friction(0.45, material=mat),
+        lambda: cs.T_max(0.48, material=mat),
+        lambda: cs.equilibrium(0.48, T_end * 1.00001, material=mat),  # a fold may hold there
+        lambda: cs.release_tension(0.48, 0.8, material=mat),
+        lambda: cs.equilibrium_at_hole(0.48, 0.6, material=mat),
     ):
         with pytest.raises(cs.LimitPointError) as e:
             call()
         assert e.value.key == "r_c"
         assert isinstance(e.value, cs.BeyondLimitError)
-    # the family itself stays available: it is how one sees the peak
-    assert np.nanmax(cs.fold_family(0.48, material=mat)["T_ext"]) > 0
+
+
+def test_a_state_below_the_fold_end_s_tension_is_solved_as_usual(users):
+    """It lies on the rising branch, the only one at that tension: the same state as the
+    fold family's there (interpolated), and no check is paid for it."""
+    mat = cs.get_material("softlog-test(A=1)")
+    T_end = float(lp.tensions(mat, [0.48], 1.2)[1][0])
+    e = cs.equilibrium(0.48, 0.5 * T_end, material=mat)
+    assert e.valid
+    f = cs.fold_family(0.48, material=mat, n=400)  # ordered by r_h: fold end, peak, rest
+    k = int(np.nanargmax(f["T_ext"]))
+    rising_T, rising_rh = f["T_ext"][k:][::-1], f["r_h"][k:][::-1]  # rest -> peak
+    assert e.r_h == pytest.approx(np.interp(0.5 * T_end, rising_T, rising_rh), rel=1e-4)
+    assert lp._verdict.cache_info().currsize == 0  # not probed
+    assert cs.rest_friction(0.48, material=mat) > 0
 
 
 def test_without_a_limit_point_t_max_is_the_family_s_largest_tension(users):
@@ -118,12 +98,18 @@ def test_without_a_limit_point_t_max_is_the_family_s_largest_tension(users):
     assert np.nanmax(f["T_ext"]) > tm * (1 - 1e-5)
 
 
-def test_the_batches_flag_the_limit_point_columns_and_solve_the_others(users):
+def test_the_batches_flag_what_depends_on_the_peak_and_solve_the_rest(users):
     mat = cs.get_material("softlog-test(A=1)")
-    e = cs.equilibrium_batch([0.45, 0.7], 0.02, material=mat)
-    assert e["valid"].tolist() == [False, True]
-    assert math.isnan(e["T_max"][0]) and math.isnan(e["mu_c"][0])
-    assert e["mu_c"][1] == pytest.approx(cs.equilibrium(0.7, 0.02, material=mat).mu_c, rel=1e-6)
+    T_end = float(lp.tensions(mat, [0.48], 1.2)[1][0])
+    e = cs.equilibrium_batch([0.48, 0.48, 0.7], [0.02, T_end * 1.00001, 0.02], material=mat)
+    assert e["valid"].tolist() == [True, False, True]
+    assert np.isnan(e["T_max"][:2]).all() and e["T_max"][2] == pytest.approx(
+        cs.T_max(0.7, material=mat), rel=1e-6
+    )
+    for k, r in ((0, 0.48), (2, 0.7)):
+        assert e["mu_c"][k] == pytest.approx(cs.equilibrium(r, 0.02, material=mat).mu_c, rel=1e-6)
+    big = cs.equilibrium_batch(np.linspace(0.48, 0.8, 12), 0.02, material=mat)  # the batch probe
+    assert np.isnan(big["T_max"][0]) and np.isfinite(big["T_max"][-1])
     r = cs.release_tension_batch([0.45, 0.7], 0.8, material=mat)
     assert r["holds"].tolist() == [False, True]
     assert math.isnan(r["mu_rest"][0]) and math.isnan(r["T_release"][0])
@@ -143,7 +129,7 @@ def test_a_scene_at_a_limit_point_is_a_scene_error_naming_r_c(users):
         cs.scene_from_dict(
             {
                 "scene": {"name": "soft"},
-                "sheet": {"r_c": 0.45},
+                "sheet": {"r_c": 0.48},
                 "material": {"model": "softlog-test", "A": 1.0},
                 "friction": {"static": 0.8, "kinetic": 0.6},
                 "push": {"dt": 0.01, "steps": [{"ramp_to": 0.05, "duration": 1.0}]},
@@ -206,32 +192,10 @@ def test_map_png_draws_the_limit_point_columns_and_says_what_they_are(users):
     assert not [p for p in neo.patches if p.get_facecolor()[:3] == (1 / 3, 1 / 3, 1 / 3)]
 
 
-DESIGN = """\
-[design]
-name = "a softening sheet"
-[coin]
-diameter_mm = 24.26
-[sheet]
-model = "softlog-test"
-A = 1.0
-shear_modulus_MPa = 0.4
-thickness_mm = 0.2
-[friction]
-static = { uniform = [0.7, 1.0] }
-kinetic_ratio = 0.8
-[goal]
-max_pull_N = 4.0
-min_pull_N = 0.5
-[search]
-r_c = [0.45, 0.7]
-samples = 400
-seed = 1
-"""
-
-
 def test_a_design_says_which_stretches_are_beyond_the_model(users, tmp_path):
     p = tmp_path / "soft_design.toml"
     p.write_text(DESIGN)
     st = {s["r_c"]: s for s in cs.design(p).to_dict()["stretches"]}
-    assert st[0.45]["p_hold"] == 0.0 and "limit point" in st[0.45]["note"]
-    assert st[0.7]["p_hold"] == 1.0 and st[0.7]["note"] == ""
+    assert st[0.45]["beyond_model"] and st[0.45]["p_hold"] == 0.0
+    assert "limit point" in st[0.45]["note"]
+    assert not st[0.7]["beyond_model"] and st[0.7]["p_hold"] == 1.0 and st[0.7]["note"] == ""

@@ -1,0 +1,104 @@
+"""A strongly softening material of the user's at strong stretch: the tension under the
+coin's edge can exceed the one on top at rest (``mu_c < 0``). Friction holds either way
+round the edge, so the pocket holds at rest only while ``|mu_c| <= mu_s`` (else the
+rubber slides off the top into the pocket, which the model does not follow); and where
+the sheet's equations cannot be integrated the error says where and what may help.
+
+The material is the one-term Ogden energy with ``alpha = 1.2`` (the shipped ``ogden``
+keeps ``alpha >= 2``); at ``r_c = 0.19`` its rest state has ``mu_c ~ -0.028``."""
+
+import math
+import tomllib
+
+import numpy as np
+import pytest
+from softening_materials import DESIGN, Ogden1
+
+import ctrt_sim as cs
+from ctrt_sim._resources import scenario_path
+from ctrt_sim.model import catalog
+from ctrt_sim.model import limit_point as lp
+
+R_C = 0.19
+
+
+@pytest.fixture
+def soft(monkeypatch):
+    monkeypatch.setattr(catalog, "MATERIALS", dict(catalog.MATERIALS))  # undone after
+    cs.register_material(Ogden1)
+    lp.clear_cache()
+    yield cs.get_material("ogden-any-test(alpha=1.2)")
+    lp.clear_cache()
+
+
+def test_the_rest_state_needs_friction_the_other_way_round(soft):
+    e = cs.equilibrium(R_C, 0.0, material=soft)
+    assert e.valid and e.T_bottom > e.T_top  # an equilibrium, pulled harder from below
+    mu0 = cs.rest_friction(R_C, material=soft)
+    assert mu0 == pytest.approx(math.log(e.T_top / e.T_bottom) / math.pi, rel=1e-9)
+    assert -0.05 < mu0 < -0.01
+
+
+def test_it_holds_at_rest_only_while_friction_exceeds_minus_mu_c(soft):
+    mu0 = cs.rest_friction(R_C, material=soft)
+    with pytest.raises(cs.CannotHoldError) as e:
+        cs.release_tension(R_C, 0.5 * abs(mu0), material=soft)
+    assert e.value.mu_rest == pytest.approx(mu0) and e.value.key == "mu_s"
+    st = cs.release_state(R_C, 2.0 * abs(mu0), material=soft)
+    assert st.T_ext > 0 and st.mu_c == pytest.approx(2.0 * abs(mu0), rel=1e-6)
+    b = cs.release_tension_batch(R_C, [0.0, 0.5 * abs(mu0), 2.0 * abs(mu0)], material=soft)
+    assert b["holds"].tolist() == [False, False, True]
+    assert np.isnan(b["T_release"][:2]).all()
+    assert b["T_release"][2] == pytest.approx(st.T_ext, rel=1e-6)
+
+
+def test_a_map_calls_it_cannot_hold_and_draws_the_rest_curve_at_minus_mu_c(soft):
+    from ctrt_sim.sweep.map import MapSpec, compute_map
+    from ctrt_sim.sweep.map_plot import map_figure
+
+    mu0 = cs.rest_friction(R_C, material=soft)
+    spec = MapSpec(
+        (R_C, 0.3), (0.5 * abs(mu0), 2.0 * abs(mu0)), materials=((soft.name, {"alpha": 1.2}),)
+    )
+    res = compute_map(spec)
+    oc = res.data[res.labels[0]]["outcome"]
+    assert oc[:, 0].tolist() == ["cannot_hold", "holds"]
+    legend = [t.get_text() for lg in map_figure(res).legends for t in lg.get_texts()]
+    assert "$\\mu_s = |\\mu_c|$ at rest" in legend
+
+
+def test_a_run_stops_there_as_not_realizable_and_says_why(soft):
+    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
+    d.pop("output", None)
+    d["sheet"]["r_c"] = R_C
+    d["material"] = {"model": soft.name, "alpha": 1.2}
+    d["friction"] = {"static": 0.01, "kinetic": 0.008}
+    res = cs.simulate(cs.scene_from_dict(d))
+    assert res.stop_reason == "not realizable" and not res.events
+    assert "slides off the top into the pocket" in res.error
+    assert "limits of" not in res.error  # the message says it all
+
+
+def test_a_design_marks_those_stretches_beyond_the_model(soft, tmp_path):
+    text = DESIGN.replace(
+        'model = "softlog-test"\nA = 1.0', 'model = "ogden-any-test"\nalpha = 1.2'
+    )
+    p = tmp_path / "ogden_design.toml"
+    p.write_text(text.replace("r_c = [0.45, 0.7]", "r_c = [0.19, 0.3]"))
+    st = {s["r_c"]: s for s in cs.design(p).to_dict()["stretches"]}
+    assert st[0.19]["beyond_model"] and "mu_c at rest is negative" in st[0.19]["note"]
+    assert not st[0.3]["beyond_model"]
+
+
+def test_a_solve_that_cannot_be_integrated_says_where_and_what_may_help(soft):
+    stiff = cs.get_material("ogden-any-test(alpha=1.0)")
+    for call in (
+        lambda: cs.equilibrium(0.2, 0.0, material=stiff),
+        lambda: cs.fold_family(0.2, material=stiff),
+        lambda: cs.equilibrium_batch([0.2, 0.5], 0.01, material=stiff),
+    ):
+        with pytest.raises(cs.SolverError) as e:
+            call()
+        assert e.value.key == "r_c"
+        assert str(e.value).startswith(("r_c = 0.2, ogden-any-test", "r_c in [0.2, 0.5], ogden"))
+        assert "a larger r_c" in str(e.value)
