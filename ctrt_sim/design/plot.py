@@ -103,9 +103,20 @@ def _pulls(ax, res, rc):
         )
     fin = p95[np.isfinite(p95)]
     if fin.size and np.nanmin(p05) > 0:
+        from matplotlib.ticker import FuncFormatter
+
         ax.set_yscale("log")
+        plain = FuncFormatter(lambda v, _: f"{v:.10g}")  # 4, not 4x10^0
+        ax.yaxis.set_major_formatter(plain)
+        ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: _minor_label(v)))
     ax.set_ylabel("pull on the held edge at release (N)")
     ax.legend(fontsize=8, loc="best", framealpha=0.9)
+
+
+def _minor_label(v: float) -> str:
+    """A log axis's minor tick label: 2 and 5 times a power of ten only (no crowding)."""
+    m = v / 10.0 ** np.floor(np.log10(v) + 1e-9)
+    return f"{v:.10g}" if round(m) in (2, 5) and abs(m - round(m)) < 1e-6 else ""
 
 
 def _shares(ax, res, rc):

@@ -172,7 +172,7 @@ def recommend(rows: list[dict], d) -> tuple[dict | None, str, str]:
             f"no stretch reaches the confidence {d.confidence:g}: the best, {head}, works with "
             f"{pct(row['p_ok'])}; {_limit(row, d)}"
         )
-        return None, reason, text
+        return None, reason, "the best stretch, short of the confidence: " + text
     ties = sum(1 for r in rows if r["p_ok"] == row["p_ok"])
     why = f"the highest P(ok) = {pct(row['p_ok'])} (>= confidence {d.confidence:g})"
     if ties > 1:

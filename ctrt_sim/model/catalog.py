@@ -166,6 +166,49 @@ def _check_declaration(cls) -> None:
             f"({', '.join(f'{g:.6g}' for g in got)}); an energy in units of the small-strain "
             "shear modulus G gives (0, 0, 4, 2)"
         )
+    _check_derivatives(cls.name, mat)
+
+
+CHECK_STRETCHES = ((1.3, 0.9), (0.8, 1.5), (1.6, 1.25))  # (l1, l2) where derivs is checked
+FD_STEP, FD_TOL = 1e-5, 1e-4  # central differences: relative step, relative tolerance
+
+
+def _check_derivatives(name: str, mat) -> None:
+    """``derivs`` against central differences at :data:`CHECK_STRETCHES`: ``W_11`` and
+    ``W_12`` against ``W_1``, and ``W_1``, ``W_2`` against ``W`` where ``W`` is given (a
+    wrong derivative would otherwise go unnoticed: the solvers use ``derivs`` only)."""
+
+    def d(a, b):
+        return [float(x) for x in mat.derivs(a, b)]
+
+    def energy(a, b):
+        try:
+            return float(mat.W(a, b))
+        except NotImplementedError:
+            return None
+
+    for a, b in CHECK_STRETCHES:
+        h = FD_STEP * a
+        try:
+            w1, w2, w11, w12 = d(a, b)
+            checks = [
+                ("W_11", w11, (d(a + h, b)[0] - d(a - h, b)[0]) / (2 * h), "dW_1/dl1"),
+                ("W_12", w12, (d(a, b + h)[0] - d(a, b - h)[0]) / (2 * h), "dW_1/dl2"),
+            ]
+            if energy(a, b) is not None:
+                checks += [
+                    ("W_1", w1, (energy(a + h, b) - energy(a - h, b)) / (2 * h), "dW/dl1"),
+                    ("W_2", w2, (energy(a, b + h) - energy(a, b - h)) / (2 * h), "dW/dl2"),
+                ]
+        except Exception:  # a stretch the material does not cover: not checked there
+            continue
+        for what, got, fd, of in checks:
+            if math.isfinite(got) and math.isfinite(fd):
+                if abs(got - fd) > FD_TOL * (abs(got) + abs(fd)) + 1e-6:
+                    raise InputError(
+                        f"{name}: at (l1, l2) = ({a:g}, {b:g}) derivs gives {what} = {got:.6g} "
+                        f"but {of} = {fd:.6g} (central differences): check derivs"
+                    )
 
 
 def _read_entry_points() -> None:
@@ -226,9 +269,13 @@ def material_class(name: str) -> type[Material]:
             "; this worker could not load the materials registered in the process that "
             f"started it ({HANDOVER_ERROR})"
         )
+        hint = suggest(key, MATERIALS) or (
+            "; a material of your own is registered in its process (cs.register_material), "
+            f"or installed by a package under the entry-point group {ENTRY_POINT_GROUP!r} "
+            "(the command line sees only those)"
+        )
         raise InputError(
-            f"material = {name!r}: must be one of {', '.join(MATERIALS)}"
-            f"{suggest(key, MATERIALS)}{why}",
+            f"material = {name!r}: must be one of {', '.join(MATERIALS)}{hint}{why}",
             key="material",
         )
     return MATERIALS[key]

@@ -218,7 +218,8 @@ TITLE_UP = (0.2, 0.36)  # a title above its panel: over the stretch scale's tick
 # and in the top row its label; the title's own pad, 6 pt, and lines come on top
 ROW_GAP = 0.15  # between a row and the titles of the next
 BAR_GAP = (0.75, 0.2)  # panels to colour bar: with its scale in N/m on the left, without
-BAR_RIGHT = 0.72  # right of the colour bar: its tick labels and label
+BAR_RIGHT = (0.72, 0.9)  # right of the colour bar: its tick labels and label (1, 2 lines)
+BAR_LABEL = "edge tension that releases the coin,{}$T_{{ext}}/T_0$   ($T_0 = 4 G h_0$)"
 BAR_SHRINK, BAR_ASPECT = 0.85, 30.0  # the bar's height (of the panels') and its length/width
 
 
@@ -226,7 +227,7 @@ def _lines(n, pt):
     return n * 1.2 * pt / 72
 
 
-def _layout(size, n, ncol, title_lines, sup_lines, legend_rows, bar_gap):
+def _layout(size, n, ncol, title_lines, sup_lines, legend_rows, bar_gap, bar_right=BAR_RIGHT[0]):
     """Where everything goes: ``(panels, title_y, bar, legend_y, sup_y)``: the panels'
     and the colour bar's rectangles ``[x0, y0, width, height]``, the bottom of the
     legend and the top of the figure title in figure fractions, and the height of each
@@ -252,7 +253,7 @@ def _layout(size, n, ncol, title_lines, sup_lines, legend_rows, bar_gap):
     block = (rows[0] + h) - rows[-1]
     bar_h = BAR_SHRINK * block
     bar_w = bar_h / BAR_ASPECT
-    w = (W - LEFT - GAP_X * (ncol - 1) - bar_gap - bar_w - BAR_RIGHT) / ncol
+    w = (W - LEFT - GAP_X * (ncol - 1) - bar_gap - bar_w - bar_right) / ncol
     panels = [
         [(LEFT + (k % ncol) * (w + GAP_X)) / W, rows[k // ncol] / H, w / W, h / H] for k in range(n)
     ]
@@ -297,6 +298,7 @@ def map_figure(res: MapResult, dpi: float = DPI):
         sup.get_text().count("\n") + 1,
         math.ceil(len(handles) / per_row),
         BAR_GAP[T0 is None],
+        BAR_RIGHT[nrow == 1],  # one row: a short bar, its label on two lines
     )
     axs = fig.subplots(nrow, ncol, squeeze=False, sharex=True, sharey=True)
     levels = _levels(res)
@@ -309,8 +311,9 @@ def map_figure(res: MapResult, dpi: float = DPI):
         axs[k // ncol][k % ncol].set_visible(False)
     cf = next((c for c in cfs if c is not None), None)
     if cf is not None:
-        cb = fig.colorbar(cf, cax=fig.add_axes(bar))
-        cb.set_label("edge tension that releases the coin, $T_{ext}/T_0$   ($T_0 = 4 G h_0$)")
+        cb = fig.colorbar(cf, cax=fig.add_axes(bar), ticks=levels[::2])
+        cb.ax.yaxis.set_major_formatter(_plain())
+        cb.set_label(BAR_LABEL.format("\n" if nrow == 1 else " "))
         if T0 is not None:
             sec = cb.ax.secondary_yaxis("left", functions=(lambda t: t * T0, lambda s: s / T0))
             sec.set_ylabel(f"in N/m  ($T_0$ = {T0:.4g} N/m)", labelpad=2)
@@ -325,6 +328,13 @@ def map_figure(res: MapResult, dpi: float = DPI):
     sup.set_y(sup_y)
     _drop_cut_labels(fig, r)
     return fig
+
+
+def _plain():
+    """Tick labels as the shortest decimal (0.05, not 0.0500)."""
+    from matplotlib.ticker import FuncFormatter
+
+    return FuncFormatter(lambda v, _: f"{v:.10g}")
 
 
 def _drop_cut_labels(fig, r):

@@ -276,3 +276,44 @@ def test_shipped_names_do_not_read_entry_points():
         "assert not catalog._entry_points_read\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+def test_register_refuses_derivatives_that_do_not_match_the_energy(monkeypatch):
+    """Normalised at l1 = l2 = 1 but wrong elsewhere (psi_11 left out): the solvers use
+    derivs only, so the wrong sheet would be solved silently."""
+    monkeypatch.setattr(catalog, "MATERIALS", dict(catalog.MATERIALS))
+
+    class WrongYeoh(cs.InvariantMaterial):
+        """Yeoh with psi_11 = 0 instead of 2 C2."""
+
+        name = "wrong-yeoh"
+        parameters = (cs.Parameter("C2", default=0.05, low=0.0, high=1.0, meaning="stiffening"),)
+
+        def psi(self, I1, I2):
+            return 0.5 * (I1 - 3.0) + self.C2 * (I1 - 3.0) ** 2
+
+        def psi_derivs(self, I1, I2):
+            return 0.5 + 2.0 * self.C2 * (I1 - 3.0), 0.0, 0.0, 0.0, 0.0
+
+    with pytest.raises(cs.InputError) as e:
+        cs.register_material(WrongYeoh)
+    assert str(e.value).startswith("wrong-yeoh: at (l1, l2) = (1.3, 0.9) derivs gives W_11")
+    assert "wrong-yeoh" not in cs.MATERIALS
+
+    class WrongW1(cs.Material):
+        """neo-Hookean derivatives with W_1 off by a term that vanishes at l1 = l2 = 1."""
+
+        name = "wrong-w1"
+
+        def W(self, a, b):
+            return 0.5 * (a * a + b * b + (a * b) ** -2 - 3.0)
+
+        def derivs(self, a, b):
+            c = (a * b) ** -2
+            w1 = a - c / a + (a - 1) ** 2 * (b - 1)
+            return w1, b - c / b, 1 + 3 * c / a**2, 2 * c / (a * b)
+
+    with pytest.raises(
+        cs.InputError, match=r"at \(l1, l2\) = \(1.3, 0.9\) derivs gives .*check derivs"
+    ):
+        cs.register_material(WrongW1)
