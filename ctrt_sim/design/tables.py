@@ -50,6 +50,10 @@ BEYOND_INWARD = (
     "mu_c at rest is negative (the tension under the coin's edge exceeds the one on top): "
     "beyond what the design covers"
 )
+BEYOND_FAILED = (
+    "the sheet's equations could not be integrated at rest at this stretch (a strongly "
+    "softening material at strong stretch): beyond the model"
+)
 RHO_CAP = 1.0 + 1e-6  # rho above 1: ejects for every mu_k <= mu_s
 N_TMAX = 400  # T_max(r_c) tabulated for where the fold vanishes
 
@@ -71,7 +75,8 @@ class Stretch:
         material's edge tension peaks before the fold vanishes (a limit point, see
         :class:`ctrt_sim.LimitPointError`), or ``mu_c`` at rest is negative (the
         tension under the coin's edge above the one on top), which this design does
-        not cover. Both only for strongly softening materials of the user's.
+        not cover, or the rest state could not be integrated. All only for strongly
+        softening materials of the user's.
     s, T, R_rim : ndarray
         The grid in ``s = sqrt(mu_s - mu_rest)``, ``T_release`` and ``R(r_m)`` there
         (realizable points only).
@@ -129,11 +134,14 @@ def _rests(r_cs, material, r_m, rtol) -> list[Stretch]:
     peak = peaks_early(material, r, r_m)
     free = material.top_within_limit(r) & ~peak
     mu, rim = np.full(r.size, np.nan), np.full(r.size, np.nan)
+    failed = np.zeros(r.size, bool)
     if free.any():
         d = equilibrium_batch(r[free], 0.0, material=material, r_m=r_m, rtol=rtol)
         mu[free] = np.where(d["valid"], d["mu_c"], np.nan)
+        failed[free] = d["failed"]
         rim[free] = rim_radius_batch(d["r_h"], d["R_h"], material=material, r_m=r_m, rtol=rtol)
-    beyond = np.where(peak, BEYOND_PEAK, np.where(mu < 0, BEYOND_INWARD, "")).tolist()
+    beyond = np.where(peak, BEYOND_PEAK, np.where(mu < 0, BEYOND_INWARD, ""))
+    beyond = np.where(failed, BEYOND_FAILED, beyond).tolist()
     return [
         Stretch(float(x), mu_rest=float(m), rim_rest=float(R), locked=bool(b) or not f, beyond=b)
         for x, m, R, f, b in zip(r, mu, rim, free.tolist(), beyond, strict=True)

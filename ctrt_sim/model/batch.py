@@ -13,6 +13,7 @@ import numpy as np
 
 from .._checks import check_r_m, check_rtol
 from ..errors import InputError, SolverError
+from ._split import solve_in_parts
 from .catalog import get_material
 from .equilibrium import HINT, solver_for
 
@@ -58,9 +59,11 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
     Returns
     -------
     dict of ndarray
-        ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max`` and ``valid``
+        ``r_c, T_ext, r_h, R_h, T_top, T_bottom, mu_c, T_max``, ``valid``
         (False, with ``nan`` values, where ``T_ext >= T_max``, no realizable
-        fold exists or the stretch is beyond the material's limit), in the
+        fold exists or the stretch is beyond the material's limit) and ``failed``
+        (True, with ``valid`` False and ``nan`` values, where the solver could not
+        integrate the sheet: the rest of the batch is still solved), in the
         broadcast shape. Where the material's edge tension peaks before the fold
         vanishes (a limit point, :class:`ctrt_sim.LimitPointError`) ``T_max`` is
         ``nan``, and only states below the fold end's tension are solved.
@@ -79,7 +82,10 @@ def equilibrium_batch(r_c, T_ext, *, material="neo-hookean", r_m: float = 1.2, r
     """
     mat, r_m, rtol, rc, T, shape = _inputs(material, r_m, rtol, r_c, T_ext, "T_ext")
     solver = solver_for(mat)
-    out = _solve(lambda: solver.batch_equilibrium(mat, rc, T, r_m, rtol), mat, rc)
+    nan = np.full(rc.shape, np.nan)
+    empty = {k: nan.copy() for k in ("r_h", "R_h", "T_top", "T_bottom", "mu_c", "T_max")}
+    empty.update(r_c=rc.copy(), T_ext=T.copy(), valid=np.zeros(rc.shape, bool))
+    out = solve_in_parts(lambda i: solver.batch_equilibrium(mat, rc[i], T[i], r_m, rtol), rc, empty)
     return {k: v.reshape(shape) for k, v in out.items()}
 
 
@@ -103,7 +109,9 @@ def release_tension_batch(
     Returns
     -------
     dict of ndarray
-        ``r_c, mu_s, T_release, mu_rest, holds, r_h, R_h``: ``holds`` is False
+        ``r_c, mu_s, T_release, mu_rest, holds, r_h, R_h, failed``: ``failed`` is True
+        (``holds`` False, ``nan`` values) where the solver could not integrate the
+        sheet, the rest of the batch solved still; ``holds`` is False
         where the pocket cannot hold at rest (``T_release = nan``), and with
         ``mu_rest = nan`` where the model does not describe the material at that
         ``r_c`` (beyond its limit, or a limit point); Hookean states
@@ -123,7 +131,10 @@ def release_tension_batch(
     """
     mat, r_m, rtol, rc, mu, shape = _inputs(material, r_m, rtol, r_c, mu_s, "mu_s")
     solver = solver_for(mat)
-    out = _solve(lambda: solver.batch_release(mat, rc, mu, r_m, rtol), mat, rc)
+    nan = np.full(rc.shape, np.nan)
+    empty = {k: nan.copy() for k in ("T_release", "mu_rest", "r_h", "R_h")}
+    empty.update(r_c=rc.copy(), mu_s=mu.copy(), holds=np.zeros(rc.shape, bool))
+    out = solve_in_parts(lambda i: solver.batch_release(mat, rc[i], mu[i], r_m, rtol), rc, empty)
     return {k: v.reshape(shape) for k, v in out.items()}
 
 

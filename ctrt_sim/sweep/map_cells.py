@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from ..errors import CtrtError, NoEquilibriumError, SolverError
+from ..errors import CtrtError, NoEquilibriumError
 from ..model import capstan
 from ..model.batch import release_tension_batch, rim_radius_batch
 from ..model.catalog import get_material
@@ -20,29 +20,15 @@ OUTCOMES = ("holds", "cannot_hold", "beyond_limit", "not_realizable", "failed")
 
 
 def _batch(rc, mu, mat, r_m, rtol):
-    """release_tension_batch, splitting the batch when the shared-step integrator gives up
-    (it can, for elements next to a locking stretch); single points fall back to the
-    scalar solver. Adds ``failed`` (bool array)."""
-    try:
-        out = release_tension_batch(rc, mu, material=mat, r_m=r_m, rtol=rtol)
-        out["failed"] = np.zeros(rc.shape, bool)
-        return out
-    except SolverError:
-        if rc.size > 1:
-            cols = np.unique(rc)
-            if cols.size > 1:
-                cut = rc < cols[cols.size // 2]
-            else:
-                cut = np.arange(rc.size) < rc.size // 2
-            a = _batch(rc[cut], mu[cut], mat, r_m, rtol)
-            b = _batch(rc[~cut], mu[~cut], mat, r_m, rtol)
-            out = {}
-            for k in a:
-                v = np.empty(rc.shape, dtype=a[k].dtype)
-                v[cut], v[~cut] = a[k], b[k]
-                out[k] = v
-            return out
-    return _scalar_point(float(rc[0]), float(mu[0]), mat, r_m, rtol)
+    """release_tension_batch (which solves in parts where the shared-step integrator gives
+    up, as it can next to a locking stretch); the points it could not solve fall back to
+    the scalar solver, and stay ``failed`` only where that fails too."""
+    out = release_tension_batch(rc, mu, material=mat, r_m=r_m, rtol=rtol)
+    for k in np.flatnonzero(out["failed"]):
+        one = _scalar_point(float(rc[k]), float(mu[k]), mat, r_m, rtol)
+        for key, v in one.items():
+            out[key][k] = v[0]
+    return out
 
 
 def _scalar_point(rc, mu, mat, r_m, rtol):

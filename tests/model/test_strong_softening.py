@@ -95,10 +95,37 @@ def test_a_solve_that_cannot_be_integrated_says_where_and_what_may_help(soft):
     for call in (
         lambda: cs.equilibrium(0.2, 0.0, material=stiff),
         lambda: cs.fold_family(0.2, material=stiff),
-        lambda: cs.equilibrium_batch([0.2, 0.5], 0.01, material=stiff),
     ):
         with pytest.raises(cs.SolverError) as e:
             call()
         assert e.value.key == "r_c"
-        assert str(e.value).startswith(("r_c = 0.2, ogden-any-test", "r_c in [0.2, 0.5], ogden"))
+        assert str(e.value).startswith("r_c = 0.2, ogden-any-test(alpha=1)")
         assert "a larger r_c" in str(e.value)
+
+
+def test_a_batch_solves_the_rest_where_some_stretches_cannot_be_integrated(soft, tmp_path):
+    """Ogden alpha = 1 cannot be integrated at rest for r_c <~ 0.22: those elements come
+    back ``failed`` (nan, not valid, not holding), the others as the scalar solver gives
+    them; a design marks the failed stretches beyond the model."""
+    stiff = cs.get_material("ogden-any-test(alpha=1.0)")
+    r_c = np.array([0.15, 0.2, 0.4, 0.6])
+    e = cs.equilibrium_batch(r_c, 0.0, material=stiff)
+    assert e["failed"].tolist() == [True, True, False, False]
+    assert not e["valid"][:2].any() and np.isnan(e["mu_c"][:2]).all()
+    for k in (2, 3):
+        ref = cs.equilibrium(float(r_c[k]), 0.0, material=stiff)
+        assert e["mu_c"][k] == pytest.approx(ref.mu_c, rel=1e-6)
+    b = cs.release_tension_batch(r_c, 0.8, material=stiff)
+    assert b["failed"].tolist() == [True, True, False, False]
+    assert not b["holds"][:2].any()
+    assert b["T_release"][2] == pytest.approx(
+        cs.release_tension(0.4, 0.8, material=stiff), rel=1e-6
+    )
+    text = DESIGN.replace(
+        'model = "softlog-test"\nA = 1.0', 'model = "ogden-any-test"\nalpha = 1.0'
+    )
+    p = tmp_path / "stiff_design.toml"
+    p.write_text(text.replace("r_c = [0.45, 0.7]", "r_c = [0.2, 0.4]"))
+    st = {s["r_c"]: s for s in cs.design(p).to_dict()["stretches"]}
+    assert st[0.2]["beyond_model"] and "could not be integrated" in st[0.2]["note"]
+    assert not st[0.4]["beyond_model"]

@@ -68,21 +68,25 @@ def test_map_outcomes_of_every_material():
 
 def test_map_survives_a_failing_batch_solver(monkeypatch):
     from ctrt_sim.errors import SolverError
+    from ctrt_sim.model._general import Shooting
 
     rc, mu = np.linspace(0.26, 0.5, 6), np.array([0.5, 0.9, 1.2])
     ref = release_map(rc, mu, material="gent")
-    real = map_cells.release_tension_batch
-    calls = []
+    real = Shooting.batch_release
+    calls, scalar = [], []
 
-    def flaky(r_c, mu_s, **kw):
+    def flaky(mat, r_c, mu_s, r_m, rtol):
         calls.append(np.size(r_c))
         if np.min(r_c) < 0.3:  # every batch that holds r_c = 0.26 fails
             raise SolverError("batch integrator: step size underflow")
-        return real(r_c, mu_s, **kw)
+        return real(mat, r_c, mu_s, r_m, rtol)
 
-    monkeypatch.setattr(map_cells, "release_tension_batch", flaky)
+    real_point = map_cells._scalar_point
+    monkeypatch.setattr(Shooting, "batch_release", staticmethod(flaky))
+    monkeypatch.setattr(map_cells, "_scalar_point", lambda *a: scalar.append(a) or real_point(*a))
     got = release_map(rc, mu, material="gent")
-    assert len(calls) > 3 and 1 in calls  # split, and single points went to the scalar solver
+    assert len(calls) > 3 and 1 in calls  # split down to single points...
+    assert {a[0] for a in scalar} == {0.26}  # ...which went to the scalar solver
     assert (got["outcome"] == ref["outcome"]).all()
     ok = ref["outcome"] == "holds"
     assert np.allclose(got["T_release"][ok], ref["T_release"][ok], rtol=1e-6, atol=0)
