@@ -18,7 +18,6 @@ from .errors import (
     NoEquilibriumError,
     NotRealizableError,
     SceneError,
-    SlipsInwardError,
     SolverError,
     WorkerDiedError,
 )
@@ -57,7 +56,6 @@ __all__ = [
     "Result",
     "Scene",
     "SceneError",
-    "SlipsInwardError",
     "SolverError",
     "WorkerDiedError",
     "T_max",

@@ -14,8 +14,6 @@ by its message text.
   - :class:`NotRealizableError`: the state exists in the model but is not
     physical (a Hookean fold with ``R' >= 0`` inside region 2, paper Sect. 2.1.3).
   - :class:`FoldLostError`: region 2 reaches ``R' = 0`` while being integrated.
-  - :class:`SlipsInwardError` (a ``NotRealizableError``): a run whose pocket
-    would slide into the pocket at rest (``mu_c < -mu_s``), which it does not follow.
   - :class:`BeyondLimitError`: a stretch beyond the material's limit (Gent's
     locking stretch).
 
@@ -112,13 +110,6 @@ class CannotHoldError(NoEquilibriumError):
 
 class NotRealizableError(NoEquilibriumError):
     """The model has a state there, but it is not physically realizable."""
-
-
-class SlipsInwardError(NotRealizableError):
-    """Friction cannot hold the pocket at rest because the tension under the coin's edge
-    exceeds the one on top (``mu_c < -mu_s``): the rubber would slide off the top into
-    the pocket (``r_c`` falling), which the model does not follow (it follows slip onto
-    the top only). A run stops there; a release or a map says "cannot hold"."""
 
 
 class FoldLostError(NoEquilibriumError):

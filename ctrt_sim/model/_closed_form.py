@@ -86,10 +86,10 @@ class ClosedForm:
     def at_hole(self, mat, r_c, r_h, r_m, rtol):
         return self.state(mat, r_c, r_h, r_m, hk.T_ext(r_c, r_h, r_m), rtol)
 
-    def at_release(self, mat, r_c, mu_s, r_m, rtol):
+    def at_release(self, mat, r_c, mu_s, r_m, rtol, inward=True):
         r_h0 = self.check_rim(mat, r_c, r_m, rtol)
         mu0 = hk.mu_c(r_c, r_h0)
-        if not holds_at_rest(mu0, mu_s):
+        if mu0 > mu_s or (inward and not holds_at_rest(mu0, mu_s)):
             raise CannotHoldError.at_rest(mu0, mu_s)
         if mu0 == mu_s:
             return self.state(mat, r_c, r_h0, r_m, 0.0, rtol)

@@ -209,14 +209,14 @@ class Shooting:
     def mu_rest(self, mat, r_c, r_m, rtol):
         return self._mu_of_u(mat, r_c, rtol)(math.log(1.0 / r_c - 1.0))
 
-    def at_release(self, mat, r_c, mu_s, r_m, rtol):
+    def at_release(self, mat, r_c, mu_s, r_m, rtol, inward=True):
         self.check_rim(mat, r_c, r_m, rtol)
         L = 1.0 / r_c
         last = {}
         mu_of = self._mu_of_u(mat, r_c, rtol, last)
         u_hi = math.log(L - 1.0)
         mu0 = mu_of(u_hi)
-        if not holds_at_rest(mu0, mu_s):
+        if mu0 > mu_s or (inward and not holds_at_rest(mu0, mu_s)):
             raise CannotHoldError.at_rest(mu0, mu_s)
         if mu0 == mu_s:
             return self.state(mat, r_c, 1.0, r_m, rtol, T_ext=0.0, pre=last[u_hi])

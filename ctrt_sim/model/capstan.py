@@ -9,8 +9,8 @@ Euler's capstan equation (Eq. 16) says the rubber sticks while
 
 Friction holds either way: where ``T_bottom > T_top`` (``mu_c < 0``, a strongly
 softening material of the user's at strong stretch; never a shipped one) the rubber
-sticks while ``-mu_c <= mu``, and would otherwise slide off the top into the pocket
-(``r_c`` falling), which the model does not follow (:func:`holds_at_rest`).
+sticks while ``-mu_c <= mu``, and otherwise slides off the top into the pocket (a
+back-slip, ``r_c`` falling, which the simulator follows; :func:`holds_at_rest`).
 
 Tensions are per unit deformed length in ``T0 = 4 G h0``; every formula here
 takes floats or numpy arrays.

@@ -289,9 +289,29 @@ def release_state(
     >>> print(round(s.T_ext, 4), round(s.mu_c, 4))
     0.1418 0.6
     """
+    return outward_release(r_c, mu_s, material=material, r_m=r_m, rtol=rtol, inward=True)
+
+
+def outward_release(r_c, mu_s, *, material, r_m, rtol, inward: bool = False) -> Equilibrium:
+    """The state where ``mu_c`` reaches ``mu_s`` as ``T_ext`` rises (the rubber about to
+    slip onto the coin's top), as :func:`release_state`; with ``inward`` False a rest
+    state that the tension under the edge wins (``mu_c < -mu_s``) is not refused: the
+    simulator, which follows that back-slip itself, asks so.
+
+    Parameters
+    ----------
+    r_c, mu_s, material, r_m, rtol
+        As for :func:`release_state`.
+    inward : bool
+        Refuse (:class:`CannotHoldError`) a rest state with ``mu_c < -mu_s`` too.
+
+    Returns
+    -------
+    Equilibrium
+    """
     r_c, r_m, rtol, mat, solver = _common(r_c, r_m, rtol, material, limit_point=True)
     mu_s = number("mu_s", mu_s, 0.0, None, lo_open=False)
-    return _guard(lambda: solver.at_release(mat, r_c, mu_s, r_m, rtol), r_c, mat)
+    return _guard(lambda: solver.at_release(mat, r_c, mu_s, r_m, rtol, inward), r_c, mat)
 
 
 def rest_friction(

@@ -19,7 +19,7 @@ import math
 
 from ..errors import BeyondLimitError, NoEquilibriumError, NotRealizableError
 from ..model.batch import equilibrium_batch
-from ..model.equilibrium import T_max, equilibrium, release_state, solver_for
+from ..model.equilibrium import T_max, equilibrium, outward_release, solver_for
 from ..model.state import make_state
 from . import cascade
 
@@ -93,8 +93,10 @@ class Sheet:
         return cascade.ejection_r_c(T, r0, self.T_max)
 
     def release(self, r_c: float, mu_s: float) -> float:
-        """The release tension at ``r_c`` (:class:`CannotHoldError` if none at rest)."""
-        return release_state(r_c, mu_s, **self.kw).T_ext
+        """The release tension at ``r_c`` (:class:`CannotHoldError` if ``mu_c > mu_s`` at
+        rest; a rest state the tension under the edge wins, ``mu_c < -mu_s``, is left to
+        the stepper's back-slip)."""
+        return outward_release(r_c, mu_s, **self.kw).T_ext
 
     def valid_limit(self, r_c: float) -> float:
         """The largest ``T_ext`` at which the state at ``r_c`` is realizable (bisection)."""

@@ -307,7 +307,8 @@ def falling_at_start(r0: float, mu_of, r_end: float, n: int = N_SCAN) -> bool:
 
 def resolve_backward(r0: float, mu_of, mu_k: float, n: int = N_SCAN) -> float:
     """Where a back-slip (``T_bottom > T_top exp(pi mu_s)``, ``r_c`` shrinking) stops:
-    the first ``r_c < r0`` with ``mu_c >= -mu_k`` (or ``R_C_MIN``).
+    the first ``r_c < r0`` with ``mu_c >= -mu_k``, or None if there is none above
+    ``R_C_MIN`` (the rubber slides off the coin's top: beyond the model).
 
     Parameters
     ----------
@@ -322,7 +323,7 @@ def resolve_backward(r0: float, mu_of, mu_k: float, n: int = N_SCAN) -> float:
 
     Returns
     -------
-    float
+    float or None
         ``r_c`` where it stops.
     """
     prev = r0
@@ -331,7 +332,7 @@ def resolve_backward(r0: float, mu_of, mu_k: float, n: int = N_SCAN) -> float:
         if mu_of(x) >= -mu_k:
             return brent(lambda y: mu_of(y) + mu_k, x, prev, xtol=X_TOL, what="back-slip")
         prev = x
-    return R_C_MIN
+    return None
 
 
 def draw_points(r0: float, r_end: float, n: int) -> list[float]:

@@ -46,11 +46,11 @@ from ..errors import (
     CtrtError,
     LimitPointError,
     NotRealizableError,
-    SlipsInwardError,
     SolverError,
 )
 from ..model import capstan
 from ..model.batch import rim_radius_batch
+from ..model.material import Material
 from . import cascade, creep
 from ._sheet import Sheet
 from .kinds import EventKind, Phase, StopReason
@@ -211,14 +211,9 @@ class Stepper:
     def _release(self, r_c):
         """``(release tension or None, limit or None)``: None when the pocket cannot hold
         at rest; a limit when the state at release is not realizable (the run stops there)."""
-        try:
+        try:  # a rest state the bottom tension wins (mu_c < -mu_s) back-slips in _stick
             return self.sheet.release(r_c, self.sc.mu_s), None
-        except CannotHoldError as err:
-            if err.mu_rest < 0:  # it would slide into the pocket: r_c falls, not followed
-                raise SlipsInwardError(
-                    f"{err}; the model follows the rubber slipping onto the coin's top "
-                    "(r_c rising) only"
-                ) from None
+        except CannotHoldError:
             return None, None
         except NotRealizableError:
             return math.inf, self.sheet.valid_limit(r_c)
@@ -280,6 +275,12 @@ class Stepper:
     def _back_slip(self, t, T, r_c):
         self.event(EventKind.BACK_SLIP, t, T, r_c, "T_bottom > T_top exp(pi mu_s)")
         r_new = cascade.resolve_backward(r_c, lambda x: self.sheet.mu(x, T), self.sc.mu_k)
+        if r_new is None:
+            raise NotRealizableError(
+                f"the back-slip from r_c = {r_c:.6g} at T_ext = {T:.6g} T0 does not stop: "
+                f"mu_c stays below -mu_k = {-self.sc.mu_k:g} down to r_c = {cascade.R_C_MIN:g} "
+                "(the rubber slides off the coin's top), which the model does not describe"
+            )
         self.event(EventKind.RESTICK, t, T, r_new, "kinetic friction holds (mu_c = -mu_k)")
         self.row(t, T, r_new, self.solve(r_new, T), Phase.SLIP)
         return Next(t, r_new, Mode.STICK)
@@ -434,8 +435,8 @@ def _extrapolate(past, T):
 def _instead(err, scene) -> str:
     """The limits the material declares, after the error that stopped the run (a limit
     point's message already says what the model needs)."""
-    if isinstance(err, (LimitPointError, SlipsInwardError)):
-        return ""
+    if isinstance(err, LimitPointError) or type(scene.material).limits is Material.limits:
+        return ""  # its message says it all / the material declares no limits
     return f"; the limits of {scene.material!r}: {scene.material.limits}"
 
 

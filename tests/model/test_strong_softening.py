@@ -1,7 +1,7 @@
 """A strongly softening material of the user's at strong stretch: the tension under the
 coin's edge can exceed the one on top at rest (``mu_c < 0``). Friction holds either way
 round the edge, so the pocket holds at rest only while ``|mu_c| <= mu_s`` (else the
-rubber slides off the top into the pocket, which the model does not follow); and where
+rubber slides off the top into the pocket: a back-slip, which a run follows); and where
 the sheet's equations cannot be integrated the error says where and what may help.
 
 The material is the one-term Ogden energy with ``alpha = 1.2`` (the shipped ``ogden``
@@ -67,16 +67,19 @@ def test_a_map_calls_it_cannot_hold_and_draws_the_rest_curve_at_minus_mu_c(soft)
     assert "$\\mu_s = |\\mu_c|$ at rest" in legend
 
 
-def test_a_run_stops_there_as_not_realizable_and_says_why(soft):
+def test_a_run_there_back_slips_and_says_it_does_not_stop(soft):
+    """The simulator follows a back-slip (r_c falling until mu_c = -mu_k); here mu_c at rest
+    only falls with r_c, so the rubber slides off the coin's top: the run stops, saying so."""
     d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
     d.pop("output", None)
     d["sheet"]["r_c"] = R_C
     d["material"] = {"model": soft.name, "alpha": 1.2}
     d["friction"] = {"static": 0.01, "kinetic": 0.008}
     res = cs.simulate(cs.scene_from_dict(d))
-    assert res.stop_reason == "not realizable" and not res.events
-    assert "slides off the top into the pocket" in res.error
-    assert "limits of" not in res.error  # the message says it all
+    assert [e.kind.value for e in res.events] == ["back_slip"]
+    assert res.stop_reason == "not realizable"
+    assert "the back-slip from r_c = 0.19 at T_ext = 0 T0 does not stop" in res.error
+    assert "limits of" not in res.error  # the material declares none
 
 
 def test_a_design_marks_those_stretches_beyond_the_model(soft, tmp_path):

@@ -118,3 +118,8 @@ def test_a_start_within_the_solve_error_below_mu_k_still_falls_to_it():
     res = resolve_forward(0.3, mu, 0.9, mu_k=0.6, tie=tie)
     assert res.kind == "restick" and res.r_end == 0.3
     assert resolve_forward(0.3, mu, 0.9, mu_k=0.6, tie=MU_TIE).kind == "ejection"
+
+
+def test_a_back_slip_that_never_stops_says_so():
+    """mu_c below -mu_k all the way down: no r_c to stop at (not R_C_MIN as if it held)."""
+    assert resolve_backward(0.5, lambda x: -0.8 - x, mu_k=0.5) is None
