@@ -182,7 +182,9 @@ def write_run(res, out, plot: bool = False) -> list[Path]:
     Returns
     -------
     list of Path
-        ``summary.json`` last (see :func:`write_run_files` for what it removes).
+        ``summary.json`` last (it lists them). Files that an earlier run's
+        ``summary.json`` in ``out`` listed and this run did not write are removed, so
+        the folder never mixes two runs; nothing else there is touched.
     """
     return write_run_files(res, out, plot).written
 
