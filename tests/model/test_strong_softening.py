@@ -31,6 +31,16 @@ def soft(monkeypatch):
     lp.clear_cache()
 
 
+def ogden_design(tmp_path, alpha, r_cs):
+    """The small design file with the one-term Ogden sheet: its stretches by ``r_c``."""
+    text = DESIGN.replace(
+        'model = "softlog-test"\nA = 1.0', f'model = "ogden-any-test"\nalpha = {alpha}'
+    )
+    p = tmp_path / "ogden_design.toml"
+    p.write_text(text.replace("r_c = [0.45, 0.7]", f"r_c = {r_cs}"))
+    return {s["r_c"]: s for s in cs.design(p).to_dict()["stretches"]}
+
+
 def test_the_rest_state_needs_friction_the_other_way_round(soft):
     e = cs.equilibrium(R_C, 0.0, material=soft)
     assert e.valid and e.T_bottom > e.T_top  # an equilibrium, pulled harder from below
@@ -83,12 +93,7 @@ def test_a_run_there_back_slips_and_says_it_does_not_stop(soft):
 
 
 def test_a_design_marks_those_stretches_beyond_the_model(soft, tmp_path):
-    text = DESIGN.replace(
-        'model = "softlog-test"\nA = 1.0', 'model = "ogden-any-test"\nalpha = 1.2'
-    )
-    p = tmp_path / "ogden_design.toml"
-    p.write_text(text.replace("r_c = [0.45, 0.7]", "r_c = [0.19, 0.3]"))
-    st = {s["r_c"]: s for s in cs.design(p).to_dict()["stretches"]}
+    st = ogden_design(tmp_path, 1.2, "[0.19, 0.3]")
     assert st[0.19]["beyond_model"] and "mu_c at rest is negative" in st[0.19]["note"]
     assert not st[0.3]["beyond_model"]
 
@@ -124,11 +129,6 @@ def test_a_batch_solves_the_rest_where_some_stretches_cannot_be_integrated(soft,
     assert b["T_release"][2] == pytest.approx(
         cs.release_tension(0.4, 0.8, material=stiff), rel=1e-6
     )
-    text = DESIGN.replace(
-        'model = "softlog-test"\nA = 1.0', 'model = "ogden-any-test"\nalpha = 1.0'
-    )
-    p = tmp_path / "stiff_design.toml"
-    p.write_text(text.replace("r_c = [0.45, 0.7]", "r_c = [0.2, 0.4]"))
-    st = {s["r_c"]: s for s in cs.design(p).to_dict()["stretches"]}
+    st = ogden_design(tmp_path, 1.0, "[0.2, 0.4]")
     assert st[0.2]["beyond_model"] and "could not be integrated" in st[0.2]["note"]
     assert not st[0.4]["beyond_model"]
