@@ -134,7 +134,10 @@ def _shares(ax, res, rc):
             transform=ax.transAxes,
         )
     else:
-        ys = [np.nan_to_num(_col(rows, "variance_share", k)) for k in keys]
+        beyond = np.array([bool(r.get("beyond_model")) for r in rows])
+        ys = [
+            np.where(beyond, np.nan, np.nan_to_num(_col(rows, "variance_share", k))) for k in keys
+        ]
         colors = [SHARE_COLORS[list(SHARE_LABELS).index(k)] for k in keys]
         ax.stackplot(rc, ys, labels=[SHARE_LABELS[k] for k in keys], colors=colors, alpha=0.85)
         ax.legend(fontsize=8, loc="upper right", framealpha=0.9)
