@@ -74,7 +74,7 @@ class DesignResult:
         cols += [f"pull_N_{k}" for k, _ in QUANTILES]
         cols += [f"T_release_N_per_m_{k}" for k, _ in QUANTILES]
         cols += ["ejects", "p_not_realizable", "interp_rel_error"]
-        cols += [f"share_{k}" for k in SHARE_KEYS] + ["note"]
+        cols += [f"share_{k}" for k in SHARE_KEYS] + ["beyond_model", "note"]
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(cols)

@@ -19,7 +19,7 @@ import zlib
 
 from .._checks import suggest
 from ..errors import InputError
-from .material import Material, Parameter, number_text
+from .material import InvariantMaterial, Material, Parameter, number_text
 from .materials import SHIPPED
 
 ENTRY_POINT_GROUP = "ctrt_sim.materials"
@@ -187,19 +187,21 @@ def _check_derivatives(name: str, mat) -> None:
         except NotImplementedError:
             return None
 
+    which = "psi_derivs" if isinstance(mat, InvariantMaterial) else "derivs"
     for a, b in CHECK_STRETCHES:
         h = FD_STEP * a
         try:
             w1, w2, w11, w12 = d(a, b)
-            checks = [
-                ("W_11", w11, (d(a + h, b)[0] - d(a - h, b)[0]) / (2 * h), "dW_1/dl1"),
-                ("W_12", w12, (d(a, b + h)[0] - d(a, b - h)[0]) / (2 * h), "dW_1/dl2"),
-            ]
-            if energy(a, b) is not None:
+            checks = []
+            if energy(a, b) is not None:  # the first derivatives first: W_11 follows W_1
                 checks += [
                     ("W_1", w1, (energy(a + h, b) - energy(a - h, b)) / (2 * h), "dW/dl1"),
                     ("W_2", w2, (energy(a, b + h) - energy(a, b - h)) / (2 * h), "dW/dl2"),
                 ]
+            checks += [
+                ("W_11", w11, (d(a + h, b)[0] - d(a - h, b)[0]) / (2 * h), "dW_1/dl1"),
+                ("W_12", w12, (d(a, b + h)[0] - d(a, b - h)[0]) / (2 * h), "dW_1/dl2"),
+            ]
         except Exception:  # a stretch the material does not cover: not checked there
             continue
         for what, got, fd, of in checks:
@@ -207,7 +209,7 @@ def _check_derivatives(name: str, mat) -> None:
                 if abs(got - fd) > FD_TOL * (abs(got) + abs(fd)) + 1e-6:
                     raise InputError(
                         f"{name}: at (l1, l2) = ({a:g}, {b:g}) derivs gives {what} = {got:.6g} "
-                        f"but {of} = {fd:.6g} (central differences): check derivs"
+                        f"but {of} = {fd:.6g} (central differences): check {which}"
                     )
 
 
@@ -269,7 +271,7 @@ def material_class(name: str) -> type[Material]:
             "; this worker could not load the materials registered in the process that "
             f"started it ({HANDOVER_ERROR})"
         )
-        hint = suggest(key, MATERIALS) or (
+        hint = suggest(key, MATERIALS) + (
             "; a material of your own is registered in its process (cs.register_material), "
             f"or installed by a package under the entry-point group {ENTRY_POINT_GROUP!r} "
             "(the command line sees only those)"

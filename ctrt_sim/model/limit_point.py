@@ -189,8 +189,8 @@ def _verdict(key: MatKey, r_c: float, r_m: float):
     q = q_end - PROBE_U * (q_end - 1.0)
     return (
         f"r_c = {r_c:g}: with {key.mat!r} the edge tension peaks before the fold vanishes "
-        f"(a limit point: T_ext = {T_probe:.6g} T0 at R_h/r_h = {q:.6g}, above "
-        f"{T_end:.6g} T0 where the fold vanishes, at {q_end:.6g}), so the sheet would snap "
+        f"(a limit point: T_ext reaches at least {T_probe:.6g} T0, at R_h/r_h = {q:.6g}, "
+        f"above {T_end:.6g} T0 where the fold vanishes, at {q_end:.6g}), so the sheet snaps "
         "at a tension the model's T_max does not give; the model needs T_ext to rise "
         "until the fold vanishes (for a softening sheet: a weaker stretch, a larger r_c)"
     )

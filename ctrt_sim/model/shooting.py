@@ -32,7 +32,10 @@ import math
 from ..errors import BeyondLimitError, FoldLostError, NoEquilibriumError
 from . import _dop853
 
-_LIMIT = "a stretch beyond the material's limit (Gent locking) is reached"
+_LIMIT = (
+    "a stretch beyond what the material's energy holds (W_11 <= 0: Gent's locking, or an "
+    "energy that softens that far) is reached"
+)
 ATOL_FACTOR = 1e-6  # absolute tolerance of the region integrations, relative to rtol
 # A trial stage outside the domain (no fold, past a locking stretch) rejects the step and
 # the integrator retries shorter; only a trajectory that itself leaves the domain raises.

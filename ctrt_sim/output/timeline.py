@@ -74,9 +74,12 @@ def _series(aT, ar, am, d):
     for kw in _mu_lines(d).values():
         am.axhline(**kw)
     top = 2.2 * d["mu_s"]
+    bottom = 0.0
     if fin.any():  # the first state (at rest, or where the push starts) is always in view
         top = max(top, 1.15 * float(d["mu_c"][fin][0]))
-    am.set(ylim=(0, top), ylabel=r"$\mu_c$ (needed)", xlabel=r"$t$ (s)")
+        low = float(np.min(d["mu_c"][fin]))  # friction needed the other way round the edge
+        bottom = min(0.0, low - 0.08 * (top - low))
+    am.set(ylim=(bottom, top), ylabel=r"$\mu_c$ (needed)", xlabel=r"$t$ (s)")
 
 
 def no_pocket(d) -> bool:
@@ -310,7 +313,7 @@ def build_timeline(d, note: str | None = None):
     am.sharex(aT)
     for ax in (aT, ar):
         ax.tick_params(labelbottom=False)
-    t_end = max(float(d["push_t"][-1]), float(np.nanmax(d["t"])))
+    t_end = max(float(d["push_t"][-1]), float(np.nanmax(d["t"], initial=0.0)))
     _series(aT, ar, am, d)
     _events(aT, ar, am, d, t_end)
     _slip_panel(axd["casc"], d)

@@ -47,7 +47,7 @@ def _levels(res):
 
 
 def _contours(ax, rc, mus, d, levels, avoid=()):
-    T = _fill_for_contours(d["T_release"], d["outcome"])
+    T = _fill_for_contours(d["T_release"], d["outcome"], d["mu_rest"])
     if not (np.isfinite(T).any() and len(rc) > 1 and len(mus) > 1):
         return None
     cf = ax.contourf(rc, mus, T, levels=levels, cmap="viridis")
@@ -417,11 +417,13 @@ def _mark_text(m, T0) -> str:
     return t
 
 
-def _fill_for_contours(T, oc):
+def _fill_for_contours(T, oc, mu_rest):
     """``T_release`` ready for contourf: 0 where the pocket cannot hold (it goes to 0 at
-    that boundary), and the nearest value along ``mu_s`` under a hatched region, so that
-    colour and hatching meet without a gap; the hatching is drawn on top."""
-    T = np.where(oc == "cannot_hold", 0.0, T)
+    that boundary when ``mu_c`` at rest is positive; where it is negative the release
+    tension does not, and those cells stay blank under the grey), and the nearest value
+    along ``mu_s`` under a hatched region, so that colour and hatching meet without a
+    gap; the hatching is drawn on top."""
+    T = np.where((oc == "cannot_hold") & ~(mu_rest < 0), 0.0, T)
     for j in range(T.shape[1]):
         col = T[:, j]
         fin = np.flatnonzero(np.isfinite(col))

@@ -317,3 +317,13 @@ def test_register_refuses_derivatives_that_do_not_match_the_energy(monkeypatch):
         cs.InputError, match=r"at \(l1, l2\) = \(1.3, 0.9\) derivs gives .*check derivs"
     ):
         cs.register_material(WrongW1)
+
+
+def test_an_unknown_name_says_how_ones_own_material_reaches_the_command_line():
+    for name, close in (("yeoh", None), ("ogdn", "ogden")):
+        with pytest.raises(cs.InputError) as e:
+            cs.get_material(name)
+        assert "cs.register_material" in str(e.value)
+        assert "'ctrt_sim.materials'" in str(e.value)
+        if close:
+            assert f"did you mean {close!r}?" in str(e.value)

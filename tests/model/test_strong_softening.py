@@ -132,3 +132,45 @@ def test_a_batch_solves_the_rest_where_some_stretches_cannot_be_integrated(soft,
     st = ogden_design(tmp_path, 1.0, "[0.2, 0.4]")
     assert st[0.2]["beyond_model"] and "could not be integrated" in st[0.2]["note"]
     assert not st[0.4]["beyond_model"]
+
+
+def test_a_run_stopped_before_its_first_row_still_writes_its_folder(soft, tmp_path):
+    from ctrt_sim.output.writers import write_run
+
+    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
+    d["sheet"]["r_c"] = R_C
+    d["material"] = {"model": soft.name, "alpha": 1.2}
+    d["friction"] = {"static": 0.01, "kinetic": 0.008}
+    res = cs.simulate(cs.scene_from_dict(d))
+    assert not res.rows and res.stop_reason == "not realizable"
+    names = sorted(p.name for p in write_run(res, tmp_path, plot=True))
+    assert names == ["summary.json", "timeline.png", "timeseries.csv"]
+
+
+def test_the_timeline_shows_friction_needed_the_other_way(soft):
+    from ctrt_sim.output.timeline import build_timeline, timeline_data
+
+    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
+    d.pop("output", None)
+    d["sheet"]["r_c"] = R_C
+    d["material"] = {"model": soft.name, "alpha": 1.2}
+    d["friction"] = {"static": 0.04, "kinetic": 0.03}
+    res = cs.simulate(cs.scene_from_dict(d))
+    data = timeline_data(res)
+    assert np.nanmin(data["mu_c"]) < 0  # the rest state, pulled harder from below
+    fig = build_timeline(data)
+    am = next(ax for ax in fig.axes if ax.get_ylabel() == r"$\mu_c$ (needed)")
+    assert am.get_ylim()[0] < np.nanmin(data["mu_c"])
+
+
+def test_the_map_leaves_the_grey_blank_where_mu_c_at_rest_is_negative():
+    """Below |mu_c| at rest the release tension does not go to 0 when mu_c < 0: no colour
+    (nor contour) is drawn under the grey there; where mu_c > 0 it does go to 0."""
+    from ctrt_sim.sweep.map_plot import _fill_for_contours
+
+    T = np.array([[np.nan, np.nan], [0.11, 0.02], [0.12, 0.05]])
+    oc = np.array([["cannot_hold"] * 2, ["holds"] * 2, ["holds"] * 2], dtype=object)
+    mu_rest = np.array([[-0.03, 0.1]] * 3)
+    got = _fill_for_contours(T, oc, mu_rest)
+    assert np.isnan(got[0, 0]) and got[0, 1] == 0.0
+    assert got[1:].tolist() == T[1:].tolist()
