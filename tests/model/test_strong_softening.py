@@ -31,6 +31,18 @@ def soft(monkeypatch):
     lp.clear_cache()
 
 
+def ogden_run(mu_s, mu_k, gif=False):
+    """The classic push on the Ogden alpha = 1.2 sheet at r_c = R_C (the scene's GIF kept
+    with ``gif``)."""
+    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
+    if not gif:
+        d.pop("output", None)
+    d["sheet"]["r_c"] = R_C
+    d["material"] = {"model": "ogden-any-test", "alpha": 1.2}
+    d["friction"] = {"static": mu_s, "kinetic": mu_k}
+    return cs.simulate(cs.scene_from_dict(d))
+
+
 def ogden_design(tmp_path, alpha, r_cs):
     """The small design file with the one-term Ogden sheet: its stretches by ``r_c``."""
     text = DESIGN.replace(
@@ -80,12 +92,7 @@ def test_a_map_calls_it_cannot_hold_and_draws_the_rest_curve_at_minus_mu_c(soft)
 def test_a_run_there_back_slips_and_says_it_does_not_stop(soft):
     """The simulator follows a back-slip (r_c falling until mu_c = -mu_k); here mu_c at rest
     only falls with r_c, so the rubber slides off the coin's top: the run stops, saying so."""
-    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
-    d.pop("output", None)
-    d["sheet"]["r_c"] = R_C
-    d["material"] = {"model": soft.name, "alpha": 1.2}
-    d["friction"] = {"static": 0.01, "kinetic": 0.008}
-    res = cs.simulate(cs.scene_from_dict(d))
+    res = ogden_run(0.01, 0.008)
     assert [e.kind.value for e in res.events] == ["back_slip"]
     assert res.stop_reason == "not realizable"
     assert "the back-slip from r_c = 0.19 at T_ext = 0 T0 does not stop" in res.error
@@ -137,11 +144,7 @@ def test_a_batch_solves_the_rest_where_some_stretches_cannot_be_integrated(soft,
 def test_a_run_stopped_before_its_first_row_still_writes_its_folder(soft, tmp_path):
     from ctrt_sim.output.writers import write_run
 
-    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
-    d["sheet"]["r_c"] = R_C
-    d["material"] = {"model": soft.name, "alpha": 1.2}
-    d["friction"] = {"static": 0.01, "kinetic": 0.008}
-    res = cs.simulate(cs.scene_from_dict(d))
+    res = ogden_run(0.01, 0.008, gif=True)
     assert not res.rows and res.stop_reason == "not realizable"
     names = sorted(p.name for p in write_run(res, tmp_path, plot=True))
     assert names == ["summary.json", "timeline.png", "timeseries.csv"]
@@ -150,12 +153,7 @@ def test_a_run_stopped_before_its_first_row_still_writes_its_folder(soft, tmp_pa
 def test_the_timeline_shows_friction_needed_the_other_way(soft):
     from ctrt_sim.output.timeline import build_timeline, timeline_data
 
-    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
-    d.pop("output", None)
-    d["sheet"]["r_c"] = R_C
-    d["material"] = {"model": soft.name, "alpha": 1.2}
-    d["friction"] = {"static": 0.04, "kinetic": 0.03}
-    res = cs.simulate(cs.scene_from_dict(d))
+    res = ogden_run(0.04, 0.03)
     data = timeline_data(res)
     assert np.nanmin(data["mu_c"]) < 0  # the rest state, pulled harder from below
     fig = build_timeline(data)
