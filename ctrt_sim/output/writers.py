@@ -12,7 +12,9 @@ folder is touched, and a ``summary.json`` that cannot be read as a ctrt-sim
 summary with a file list protects everything: nothing is removed. An interrupt
 (``KeyboardInterrupt``) while the files are written stops the writing;
 ``summary.json`` is then written with ``stop_reason = "interrupted"``, lists only
-the files that were completed, and :class:`RunInterrupted` says what was kept.
+the files that were completed, and :class:`RunInterrupted` says what was kept. Any
+other error while a file is written (a full disk, a figure that cannot be drawn) is
+recorded the same way, with ``stop_reason = "error"`` and the error, before it is raised.
 """
 
 from __future__ import annotations
@@ -317,11 +319,15 @@ def _remove_stale(out: Path, earlier: Earlier, keep: list[str]) -> list[str]:
     return removed
 
 
-def _interrupted(res, at: str):
-    """The run as its summary records it when writing ``at`` was interrupted."""
+def _interrupted(res, at: str, failure: Exception | None = None):
+    """The run as its summary records it when writing ``at`` was interrupted (or failed,
+    with ``failure``)."""
     before = f"the simulation had {'stopped early: ' + res.error if res.error else 'finished'}"
     if not res.error:
         before += f" ({StopReason(res.stop_reason).words})"
+    if failure is not None:
+        what = f"writing {at} failed ({type(failure).__name__}: {failure})"
+        return dataclasses.replace(res, stop_reason=StopReason.ERROR, error=f"{what}; {before}")
     return dataclasses.replace(
         res, stop_reason=StopReason.INTERRUPTED, error=f"interrupted while writing {at}; {before}"
     )
@@ -352,7 +358,7 @@ def write_run_files(res, out, plot: bool = False) -> RunFiles:
     """
     out = Path(out)
     rf = RunFiles(out, earlier=earlier_run(out))
-    plan, stopped = _plan(res, plot, rf.notes), None
+    plan, stopped, failure = _plan(res, plot, rf.notes), None, None
     try:
         for name, write in plan:
             stopped = name
@@ -360,10 +366,13 @@ def write_run_files(res, out, plot: bool = False) -> RunFiles:
         stopped = None
     except KeyboardInterrupt:
         rf.interrupted = True
+    except Exception as err:  # the folder still says what it holds; then the error goes on
+        failure = err
     names = [p.name for p in rf.written]
     rf.not_written = [n for n, _ in plan if n not in names]
     rf.removed = _remove_stale(out, rf.earlier, names)
-    for attempt in ((res,) if stopped is None else ()) + (_interrupted(res, stopped or SUMMARY),):
+    last = _interrupted(res, stopped or SUMMARY, failure)
+    for attempt in ((res,) if stopped is None else ()) + (last,):
         try:
             rf.written.append(write_text(out / SUMMARY, summary_json(attempt, names + [SUMMARY])))
             break
@@ -375,4 +384,6 @@ def write_run_files(res, out, plot: bool = False) -> RunFiles:
         rf.not_written.append(SUMMARY)
     if rf.interrupted:
         raise RunInterrupted(rf)
+    if failure is not None:
+        raise failure
     return rf

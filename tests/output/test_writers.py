@@ -115,3 +115,25 @@ def test_a_folder_in_the_way_is_named_not_the_temporary(tmp_path):
         atomic_write(tmp_path / "timeseries.csv", lambda p: p.write_text("t_s\n"))
     assert ei.value.filename == str(tmp_path / "timeseries.csv")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["timeseries.csv"]  # no temporary
+
+
+def test_a_failure_while_a_run_is_written_is_recorded_before_it_is_raised(tmp_path, monkeypatch):
+    """As for an interrupt: summary.json lists only the complete files and says what failed,
+    so the folder never holds a run it does not describe."""
+    import json
+
+    import ctrt_sim as cs
+    from ctrt_sim.output import timeline
+
+    def broken(d, note=None):
+        raise RuntimeError("the timeline could not be drawn")
+
+    monkeypatch.setattr(timeline, "build_timeline", broken)
+    res = cs.simulate(cs.load_scene("below_release"))
+    with pytest.raises(RuntimeError, match="could not be drawn"):
+        writers.write_run(res, tmp_path, plot=True)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["stop_reason"] == "error"
+    assert summary["error"].startswith("writing timeline.png failed (RuntimeError: the timeline")
+    assert "timeline.png" not in summary["files"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(summary["files"])
