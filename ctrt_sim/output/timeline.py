@@ -77,8 +77,9 @@ def _series(aT, ar, am, d):
     bottom = 0.0
     if fin.any():  # the first state (at rest, or where the push starts) is always in view
         top = max(top, 1.15 * float(d["mu_c"][fin][0]))
-        low = float(np.min(d["mu_c"][fin]))  # friction needed the other way round the edge
-        bottom = min(0.0, low - 0.08 * (top - low))
+        low = float(np.min(d["mu_c"][fin]))
+        if low < 0:  # friction needed the other way round the edge: in view below 0
+            bottom = low - 0.08 * (top - low)
     am.set(ylim=(bottom, top), ylabel=r"$\mu_c$ (needed)", xlabel=r"$t$ (s)")
 
 

@@ -159,6 +159,13 @@ def test_the_timeline_shows_friction_needed_the_other_way(soft):
     fig = build_timeline(data)
     am = next(ax for ax in fig.axes if ax.get_ylabel() == r"$\mu_c$ (needed)")
     assert am.get_ylim()[0] < np.nanmin(data["mu_c"])
+    d = tomllib.loads(scenario_path("classic_quarter.toml").read_text())
+    d.pop("output", None)
+    d["sheet"]["r_c"] = 0.1  # neo-Hookean: mu_c at rest 0.055, small but positive
+    shipped = timeline_data(cs.simulate(cs.scene_from_dict(d)))
+    assert 0 < np.nanmin(shipped["mu_c"]) < 0.1
+    am = next(ax for ax in build_timeline(shipped).axes if ax.get_ylabel() == am.get_ylabel())
+    assert am.get_ylim()[0] == 0.0  # mu_c > 0 throughout: the axis starts at 0, as before
 
 
 def test_the_map_leaves_the_grey_blank_where_mu_c_at_rest_is_negative():
