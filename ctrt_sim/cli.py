@@ -439,12 +439,15 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         print("ctrt-sim: error: no command given (choose one above)", file=sys.stderr)
         return 2
-    with guarded():
-        _progress.enable(sys.stderr.isatty())
-        try:
-            return _dispatch(args)
-        finally:
-            _progress.enable(False)
+    try:
+        with guarded():
+            _progress.enable(sys.stderr.isatty())
+            try:
+                return _dispatch(args)
+            finally:
+                _progress.enable(False)
+    except KeyboardInterrupt:  # one that no command caught, or a late one on the way out
+        return 130
 
 
 if __name__ == "__main__":
